@@ -67,7 +67,7 @@ def firing_phases(excitation_config: dict, scheme: str, pi) -> tuple[np.ndarray,
     return points, phases
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def wrap_cycle(angle, p):
     """Wrap a crank angle [rad] into the 4π cycle, as the listing does.
 
@@ -82,7 +82,7 @@ def wrap_cycle(angle, p):
     return angle
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def connecting_rod_force(angle, p):
     """Connecting-rod force [lbf] at crank angle ``angle`` [rad] (listing ``Force``).
 
@@ -125,7 +125,7 @@ def connecting_rod_force(angle, p):
     return torque / (p.crank_radius * math.cos((p.pi / p.two - angle - theta) + p.cosine_offset))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gas_torque(angle, p):
     """The simplified gas torque [lbf·in] of thesis Figure 5 at crank angle [rad].
 

@@ -1,10 +1,11 @@
 """The numba RK4 kernel: one integrator for every fidelity and every absorber type.
 
-State layout (the listing's ``Y`` array, 0-based): degree of freedom ``d`` has its
-position at ``state[2 d]`` and its rate at ``state[2 d + 1]``. With ``n`` chain points,
-DOFs ``0 … n−1`` are the vertical displacements y [in] of points 1…n, DOFs ``n … 2n−1``
-their rotations θ [rad], and DOFs ``2n …`` the absorber's extra rotational DOFs [rad]
-(e.g. the roller). This is Table 1 of the thesis: ``Y(2N+1)`` is θ of point 1.
+Degrees of freedom (DOFs), 0-based: with ``n`` chain points, DOFs ``0 … n−1`` are the
+vertical displacements y [in] of points 1…n, DOFs ``n … 2n−1`` their rotations θ [rad],
+and DOFs ``2n …`` the absorber's extra rotational DOFs [rad] (e.g. the roller). The
+listing keeps position and rate of DOF d interleaved in ``Y(2d+1), Y(2d+2)`` (Table 1 of
+the thesis: ``Y(2N+1)`` is θ of point 1); the kernel keeps positions ``q`` and rates ``u``
+in two arrays, which changes no arithmetic and lets the loops vectorise.
 
 Every arithmetic expression follows the listing's operation order, and all constants
 arrive as scalars of the working dtype, so the float32 build is the Fortran program bit
@@ -31,17 +32,32 @@ COUPLING_VISCOUS = 1      # torque c (ω_a − ω_b): −on a, +on b           c
 COUPLING_CENTRIFUGAL = 2  # torque −(K sin θ_a) Ω² on a                   coef0 = K [lbf·s²·in], coef1 = Ω² [1/s²]
 COUPLING_VOIGT = 3        # elastomer torque between a (disk) and b (ring), see absorbers.elastomer
 
-#: Chain arrays passed to the kernel as one tuple (all of length n, working dtype):
-#: mass [lbf·s²/in], inertia [lbf·in·s²], length [in], flex_c [in/lbf], flex_g [1/(lbf·in)],
-#: flex_p [1/lbf], internal_damping [lbf·s/in], ground_stiffness [lbf/in],
-#: ground_damping [lbf·s/in], ground_rot_stiffness [lbf·in/rad], ground_rot_damping
-#: [lbf·in·s/rad], moment_right_factor, moment_left_factor [-] (1, 1 for a plain chain).
-Chain = namedtuple(
-    "Chain",
-    ["mass", "inertia", "length", "flex_c", "flex_g", "flex_p", "internal_damping",
-     "ground_stiffness", "ground_damping", "ground_rot_stiffness", "ground_rot_damping",
-     "moment_right_factor", "moment_left_factor"],
-)
+#: Rows of the chain matrix (shape (CHAIN_ROWS, n), working dtype), one column per point
+#: or per element j (joining points j and j+1). One 2-D array instead of thirteen 1-D ones
+#: keeps numba from reference-counting every array access in the hot loop.
+LENGTH = 0                # element length L [in]
+FLEX_C = 1                # C = L³/(3EI) [in/lbf]
+FLEX_G = 2                # g = L/EI [1/(lbf·in)]
+FLEX_P = 3                # P = L²/(2EI) [1/lbf]
+DEMM = 4                  # g C − P² [1/lbf²]
+INTERNAL_DAMPING = 5      # CD [lbf·s/in]
+GROUND_STIFFNESS = 6      # k_y [lbf/in]
+GROUND_DAMPING = 7        # c_y [lbf·s/in]
+GROUND_ROT_STIFFNESS = 8  # k_θ [lbf·in/rad]
+GROUND_ROT_DAMPING = 9    # c_θ [lbf·in·s/rad]
+MOMENT_RIGHT_FACTOR = 10  # a in J θ'' = a M^R − b M^L [-]
+MOMENT_LEFT_FACTOR = 11   # b [-]
+CHAIN_ROWS = 12
+
+
+def chain_matrix(model) -> np.ndarray:
+    """Pack a :class:`thesis_repro.model.ChainModel` into the kernel's chain matrix."""
+    rows = [model.length, model.flex_c, model.flex_g, model.flex_p,
+            model.flex_g * model.flex_c - model.flex_p * model.flex_p,  # DEMM = g*C - P**2
+            model.internal_damping, model.ground_stiffness, model.ground_damping,
+            model.ground_rot_stiffness, model.ground_rot_damping,
+            model.moment_right_factor, model.moment_left_factor]
+    return np.ascontiguousarray(np.vstack(rows).astype(model.dtype))
 
 #: Integration settings, scalars of the working dtype except where noted:
 #: dt [s], half, two, six [-] (the listing's literals), t_start [s], t_skip [s],
@@ -60,192 +76,163 @@ Options = namedtuple(
 )
 
 
-@njit(cache=True)
-def beam_shear_moment(state, chain, n, integer_moments, moment_left, shear_left, moment_right):
-    """Shear and moments of every beam element from the end displacements (eqs. 3–8).
+# numpy error model: no zero-division branches in the divisions of the hot loop.
+_JIT = dict(cache=True, error_model="numpy")
 
-    For element j between points j and j+1 (listing loop 150)::
 
-        R = y_{j+1} − y_j − L θ_j        S = θ_{j+1} − θ_j
-        M^L_{j+1} = (−R P + S C) / (g C − P²)       [lbf·in]
-        V^L_{j+1} = (P S − g R) / (g C − P²)        [lbf]
-        M^R_j = M^L_{j+1} − L V^L_{j+1}             [lbf·in]   (eq. 6)
+@njit(**_JIT)
+def element_shear_moment(y_left, y_right, theta_left, theta_right, length, flex_c, flex_g, flex_p, demm,
+                         integer_moments):
+    """Shear and end moments of one beam element from its end displacements (eqs. 3–8).
 
-    With ``integer_moments`` the moments are truncated toward zero, as the listing's
-    implicitly INTEGER ``ML`` and ``MR`` are.
+    For the element between points i−1 and i (listing loop 150, scalars only)::
+
+        R = y_i − y_{i−1} − L θ_{i−1}        S = θ_i − θ_{i−1}
+        M^L_i = (−R P + S C) / (g C − P²)       [lbf·in]
+        V^L_i = (P S − g R) / (g C − P²)        [lbf]
+        M^R_{i−1} = M^L_i − L V^L_i             [lbf·in]   (eq. 6)
+
+    With ``integer_moments`` both moments are truncated toward zero, as the listing's
+    implicitly INTEGER ``ML`` and ``MR`` are. Returns ``(M^L_i, V^L_i, M^R_{i−1})``.
     """
-    for j in range(n - 1):
-        r = state[2 * (j + 1)] - state[2 * j] - chain.length[j] * state[2 * (n + j)]
-        s = state[2 * (n + j + 1)] - state[2 * (n + j)]
-        demm = chain.flex_g[j] * chain.flex_c[j] - chain.flex_p[j] * chain.flex_p[j]
-        ml = (-r * chain.flex_p[j] + s * chain.flex_c[j]) / demm
-        if integer_moments:
-            ml = np.trunc(ml)  # INTEGER ML: truncated toward zero, kept in the working dtype
-        vl = (chain.flex_p[j] * s - chain.flex_g[j] * r) / demm
-        mr = ml - chain.length[j] * vl
-        if integer_moments:
-            mr = np.trunc(mr)
-        moment_left[j + 1] = ml
-        shear_left[j + 1] = vl
-        moment_right[j] = mr
+    r = y_right - y_left - length * theta_left
+    s = theta_right - theta_left
+    moment_left = (-r * flex_p + s * flex_c) / demm
+    if integer_moments:
+        moment_left = np.trunc(moment_left)
+    shear_left = (flex_p * s - flex_g * r) / demm
+    moment_right = moment_left - length * shear_left
+    if integer_moments:
+        moment_right = np.trunc(moment_right)
+    return moment_left, shear_left, moment_right
 
 
-@njit(cache=True)
-def coupling_torques(state, kinds, dof_a, dof_b, coef, load):
-    """Add the absorber's coupling torques to ``load`` (one entry per DOF).
-
-    ``COUPLING_VISCOUS``: Petroff-type viscous torque c (ω_a − ω_b) resisting relative
-    rotation (roller in its cavity). ``COUPLING_CENTRIFUGAL``: restoring torque
-    (K sin θ_a) Ω² of an eccentric roller spinning with the crankshaft.
-    """
-    for e in range(kinds.shape[0]):
-        a = dof_a[e]
-        if kinds[e] == COUPLING_VISCOUS:
-            b = dof_b[e]
-            torque = coef[e, 0] * (state[2 * a + 1] - state[2 * b + 1])
-            load[a] = load[a] - torque
-            load[b] = load[b] + torque
-        elif kinds[e] == COUPLING_CENTRIFUGAL:
-            load[a] = load[a] - coef[e, 0] * math.sin(state[2 * a]) * coef[e, 1]
-
-
-@njit(cache=True)
-def derivative(state, forces, chain, n, extra_inertia, kinds, dof_a, dof_b, coef,
-               integer_moments, zero, moment_left, shear_left, moment_right, load, out):
-    """Time derivative of the state (equations 1 and 2 for every mass point).
-
-    ``forces`` holds the connecting-rod force [lbf] on every point (zero where there is
-    no piston); ``zero`` is 0 in the working dtype. The result goes to ``out``; the other
-    arrays are scratch space (``moment_left[0]``, ``shear_left[0]``, ``shear_left[n]`` and
-    ``moment_right[n-1]`` must be zero: the chain's free ends).
-    """
-    beam_shear_moment(state, chain, n, integer_moments, moment_left, shear_left, moment_right)
-    for p in range(n):
-        v = state[2 * p + 1]
-        if p > 0:
-            left = chain.internal_damping[p - 1] * (state[2 * p - 1] - v)
-        else:
-            left = zero
-        if p < n - 1:
-            right = chain.internal_damping[p] * (v - state[2 * p + 3])
-        else:
-            right = zero
-        fd = left - right
-        # eq. (1): m y'' = V^L_i − V^L_{i+1} − c y' − k y + F   (listing loop 155)
-        load[p] = (shear_left[p] - shear_left[p + 1] + fd - chain.ground_stiffness[p] * state[2 * p]
-                   - chain.ground_damping[p] * v - forces[p])
-        # eq. (2): J θ'' = M^R_i − M^L_i   (listing loop 160), plus ground terms at the end point
-        q = n + p
-        load[q] = (chain.moment_right_factor[p] * moment_right[p] - chain.moment_left_factor[p] * moment_left[p]
-                   - chain.ground_rot_stiffness[p] * state[2 * q] - chain.ground_rot_damping[p] * state[2 * q + 1])
-    for e in range(extra_inertia.shape[0]):
-        load[2 * n + e] = zero
-    coupling_torques(state, kinds, dof_a, dof_b, coef, load)
-    for p in range(n):
-        out[2 * p] = state[2 * p + 1]
-        out[2 * p + 1] = load[p] / chain.mass[p]
-        q = n + p
-        out[2 * q] = state[2 * q + 1]
-        out[2 * q + 1] = load[q] / chain.inertia[p]
-    for e in range(extra_inertia.shape[0]):
-        q = 2 * n + e
-        out[2 * q] = state[2 * q + 1]
-        out[2 * q + 1] = load[q] / extra_inertia[e]
-
-
-@njit(cache=True)
-def piston_forces(time, settings, force_params, piston_points, phases, forces):
-    """Connecting-rod forces at listing time ``time`` [s] (listing labels 20 and 40).
-
-    ``CSangle = T*Speed*2*pi/60``; each piston sees ``CSangle + phase``.
-    """
-    crank_angle = time * settings.speed * settings.two * force_params.pi / settings.sixty
-    for k in range(piston_points.shape[0]):
-        forces[piston_points[k]] = connecting_rod_force(crank_angle + phases[k], force_params)
-
-
-@njit(cache=True)
-def integrate(state, chain, extra_inertia, kinds, dof_a, dof_b, coef, force_params, piston_points,
-              phases, settings, options, dt_exact, t_start_exact, out_positions, out_time, out_step):
+@njit(**_JIT)
+def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_points, phases,
+              settings, options, dt_exact, t_start_exact, out_positions, out_time, out_step):
     """Fixed-step RK4 with the listing's stage structure and output logic.
 
-    Stages (listing labels 10–40): k1 at (t, y) with the forces of the previous step's last
-    stage (zero at the very first stage when ``first_stage_zero_force``); the forces are
-    recomputed at t + h/2 (k2, k3) and t + h (k4). With ``time_drift`` the listing time is
-    accumulated as ``T = T + D1*.5`` twice per step in the working dtype; otherwise it is
-    ``t_start + n dt`` computed exactly (``dt_exact``, ``t_start_exact`` in float64).
+    Each step runs the listing's ``do 130 J = 1, 4`` loop: stage 1 evaluates the
+    derivatives at (t, Z) with the forces of the previous step's last stage (zero at the
+    very first stage when ``first_stage_zero_force``); stage 2 advances the listing time by
+    h/2, recomputes the piston forces and evaluates at Z + k1 h/2; stage 3 at Z + k2 h/2;
+    stage 4 advances the time by h/2 again, recomputes the forces and evaluates at
+    Z + k3 h. Then ``Z = Z + h (k1 + k4 + 2 (k3 + k2)) / 6``. With ``time_drift`` the
+    listing time is accumulated as ``T = T + D1*.5`` in the working dtype; otherwise it
+    is ``t_start + n h`` computed exactly (``dt_exact``, ``t_start_exact`` in float64).
+
+    Derivatives (listing label 10) are equations (1) and (2) for every point, plus the
+    absorber's coupling elements (``couplings[e] = (kind, dof_a, dof_b)``, ``coef[e]``).
 
     A sample is taken after step ``n`` when ``n % sample_every == sample_offset``, the
     listing time exceeds ``t_skip`` and ``n >= first_sample_step``; the run stops after
     ``n_samples`` samples, at the first step with time beyond ``t_end``, after
-    ``max_steps``, or when the state is not finite / exceeds ``amplitude_limit``
+    ``max_steps``, or when a position is not finite or exceeds ``amplitude_limit``
     (checked at every sampling step).
 
-    Returns ``(status, n_recorded, n_steps)``; outputs are written in place:
-    ``out_positions[k]`` = all DOF positions, ``out_time[k]`` = the listing time T (working
-    dtype), ``out_step[k]`` = the step number.
+    The whole step is one function on purpose: passing arrays to helper functions in the
+    hot loop makes numba reference-count them on every call, which costs more than the
+    physics. Helpers take scalars only.
+
+    ``q0``, ``u0`` (positions, rates) are the initial state and receive the final one.
+    Returns ``(status, n_recorded, n_steps)``; ``out_positions[k]`` receives all DOF
+    positions, ``out_time[k]`` the listing time T, ``out_step[k]`` the step number.
     """
-    n_state = state.shape[0]
-    n_dof = n_state // 2
-    n = chain.mass.shape[0]
-    z = state.copy()
-    y = state.copy()
-    k1 = np.zeros_like(state)
-    k2 = np.zeros_like(state)
-    k3 = np.zeros_like(state)
-    k4 = np.zeros_like(state)
-    forces = np.zeros(n, dtype=state.dtype)
-    moment_left = np.zeros(n + 1, dtype=state.dtype)
-    shear_left = np.zeros(n + 1, dtype=state.dtype)
-    moment_right = np.zeros(n + 1, dtype=state.dtype)
-    load = np.zeros(n_dof, dtype=state.dtype)
-    scalar = np.zeros(1, dtype=state.dtype)  # casts float64 times to the working dtype
+    n_dof = q0.shape[0]
+    n = chain.shape[1]
+    dtype = q0.dtype
+    zq = q0.copy()  # the listing's Z: state at the start of the step
+    zu = u0.copy()
+    q = np.zeros(n_dof, dtype=dtype)  # the listing's Y: state at the current stage
+    u = np.zeros(n_dof, dtype=dtype)
+    rates = np.zeros((4, n_dof), dtype=dtype)   # k_stage of q (= u at that stage)
+    accels = np.zeros((4, n_dof), dtype=dtype)  # k_stage of u
+    forces = np.zeros(n, dtype=dtype)           # Fcrwp, connecting-rod force per point [lbf]
+    moment_left = np.zeros(n + 1, dtype=dtype)  # ML; entry 0 stays 0 (free pulley end)
+    shear_left = np.zeros(n + 1, dtype=dtype)   # VL; entries 0 and n stay 0 (free ends)
+    moment_right = np.zeros(n, dtype=dtype)     # MR; entry n-1 stays 0 (free rear end)
+    damper_force = np.zeros(n + 1, dtype=dtype)  # CD(J) (Y'(J) - Y'(J+1)); ends stay 0
+    load = np.zeros(n_dof, dtype=dtype)          # sum of forces / torques per DOF
+    scalar = np.zeros(1, dtype=dtype)            # casts float64 times to the working dtype
     zero = scalar[0]
-    half_dt = settings.dt * settings.half
+    half_step = settings.dt * settings.half      # D1 * .5
     time = settings.t_start
     if not options.first_stage_zero_force:
-        piston_forces(time, settings, force_params, piston_points, phases, forces)
+        crank_angle = time * settings.speed * settings.two * force_params.pi / settings.sixty
+        for k in range(piston_points.shape[0]):
+            forces[piston_points[k]] = connecting_rod_force(crank_angle + phases[k], force_params)
     recorded = 0
     step = 0
     while step < options.max_steps:
-        derivative(z, forces, chain, n, extra_inertia, kinds, dof_a, dof_b, coef,
-                   options.integer_moments, zero, moment_left, shear_left, moment_right, load, k1)
-        if options.time_drift:
-            time = time + half_dt  # T = T + D1 * .5
-        else:
-            scalar[0] = t_start_exact + (step + 0.5) * dt_exact
-            time = scalar[0]
-        piston_forces(time, settings, force_params, piston_points, phases, forces)
-        for i in range(n_state):
-            y[i] = k1[i] * settings.dt * settings.half + z[i]
-        derivative(y, forces, chain, n, extra_inertia, kinds, dof_a, dof_b, coef,
-                   options.integer_moments, zero, moment_left, shear_left, moment_right, load, k2)
-        for i in range(n_state):
-            y[i] = k2[i] * settings.dt * settings.half + z[i]
-        derivative(y, forces, chain, n, extra_inertia, kinds, dof_a, dof_b, coef,
-                   options.integer_moments, zero, moment_left, shear_left, moment_right, load, k3)
-        if options.time_drift:
-            time = time + half_dt
-        else:
-            scalar[0] = t_start_exact + (step + 1) * dt_exact
-            time = scalar[0]
-        piston_forces(time, settings, force_params, piston_points, phases, forces)
-        for i in range(n_state):
-            y[i] = k3[i] * settings.dt + z[i]
-        derivative(y, forces, chain, n, extra_inertia, kinds, dof_a, dof_b, coef,
-                   options.integer_moments, zero, moment_left, shear_left, moment_right, load, k4)
-        for i in range(n_state):
-            z[i] = z[i] + settings.dt * (k1[i] + k4[i] + settings.two * (k3[i] + k2[i])) / settings.six
+        for stage in range(4):
+            if stage == 0:
+                for i in range(n_dof):
+                    q[i] = zq[i]
+                    u[i] = zu[i]
+            else:
+                if stage != 2:  # listing labels 20 and 40: advance T, recompute the forces
+                    if options.time_drift:
+                        time = time + half_step  # T = T + D1 * .5
+                    else:
+                        scalar[0] = t_start_exact + (step + (0.5 if stage == 1 else 1.0)) * dt_exact
+                        time = scalar[0]
+                    # CSangle = T*Speed*2*pi/60; each piston sees CSangle + its phase
+                    crank_angle = time * settings.speed * settings.two * force_params.pi / settings.sixty
+                    for k in range(piston_points.shape[0]):
+                        forces[piston_points[k]] = connecting_rod_force(crank_angle + phases[k], force_params)
+                # Y = YD(J-1)*D1*.5 + Z (stages 2, 3) or YD(3)*D1 + Z (stage 4); multiplying by
+                # .5 is exact, so YD*(D1*.5) equals the listing's (YD*D1)*.5 bit for bit.
+                factor = half_step if stage < 3 else settings.dt
+                for i in range(n_dof):
+                    q[i] = rates[stage - 1, i] * factor + zq[i]
+                    u[i] = accels[stage - 1, i] * factor + zu[i]
+            for i in range(n_dof):
+                rates[stage, i] = u[i]
+            # ---- label 10: forces and moments of every beam element (loop 150) ----
+            for j in range(n - 1):
+                ml, vl, mr = element_shear_moment(
+                    q[j], q[j + 1], q[n + j], q[n + j + 1], chain[LENGTH, j], chain[FLEX_C, j],
+                    chain[FLEX_G, j], chain[FLEX_P, j], chain[DEMM, j], options.integer_moments)
+                moment_left[j + 1] = ml
+                shear_left[j + 1] = vl
+                moment_right[j] = mr
+                damper_force[j + 1] = chain[INTERNAL_DAMPING, j] * (u[j] - u[j + 1])
+            for p in range(n):
+                # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155)
+                load[p] = (shear_left[p] - shear_left[p + 1] + (damper_force[p] - damper_force[p + 1])
+                           - chain[GROUND_STIFFNESS, p] * q[p] - chain[GROUND_DAMPING, p] * u[p] - forces[p])
+                # eq. (2): J θ'' = M^R_i − M^L_i   (listing loop 160), plus ground terms
+                load[n + p] = (chain[MOMENT_RIGHT_FACTOR, p] * moment_right[p]
+                               - chain[MOMENT_LEFT_FACTOR, p] * moment_left[p]
+                               - chain[GROUND_ROT_STIFFNESS, p] * q[n + p]
+                               - chain[GROUND_ROT_DAMPING, p] * u[n + p])
+            for d in range(2 * n, n_dof):
+                load[d] = zero
+            for e in range(couplings.shape[0]):
+                a = couplings[e, 1]
+                if couplings[e, 0] == COUPLING_VISCOUS:
+                    b = couplings[e, 2]
+                    torque = coef[e, 0] * (u[a] - u[b])
+                    load[a] = load[a] - torque
+                    load[b] = load[b] + torque
+                elif couplings[e, 0] == COUPLING_CENTRIFUGAL:
+                    load[a] = load[a] - coef[e, 0] * math.sin(q[a]) * coef[e, 1]
+            for d in range(n_dof):
+                accels[stage, d] = load[d] / dof_inertia[d]
+        # Z = Z + D1*(YD(1) + YD(4) + 2*(YD(3) + YD(2)))/6   (loop 165)
+        for i in range(n_dof):
+            zq[i] = zq[i] + settings.dt * (rates[0, i] + rates[3, i] + settings.two * (rates[2, i] + rates[1, i])) / settings.six
+            zu[i] = zu[i] + settings.dt * (accels[0, i] + accels[3, i] + settings.two * (accels[2, i] + accels[1, i])) / settings.six
         step += 1
         if step % options.sample_every == options.sample_offset:
             for d in range(n_dof):
-                value = z[2 * d]
-                if not (abs(value) <= settings.amplitude_limit):  # also catches NaN
-                    state[:] = z
+                if not (abs(zq[d]) <= settings.amplitude_limit):  # also catches NaN
+                    q0[:] = zq
+                    u0[:] = zu
                     return STATUS_DIVERGED, recorded, step
             if time > settings.t_skip and step >= options.first_sample_step and recorded < options.n_samples:
                 for d in range(n_dof):
-                    out_positions[recorded, d] = z[2 * d]
+                    out_positions[recorded, d] = zq[d]
                 out_time[recorded] = time
                 out_step[recorded] = step
                 recorded += 1
@@ -253,7 +240,8 @@ def integrate(state, chain, extra_inertia, kinds, dof_a, dof_b, coef, force_para
                     break
         if time > settings.t_end:
             break
-    state[:] = z
+    q0[:] = zq
+    u0[:] = zu
     if recorded < options.n_samples:
         return STATUS_WINDOW_INCOMPLETE, recorded, step
     return STATUS_OK, recorded, step

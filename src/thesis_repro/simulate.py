@@ -47,7 +47,7 @@ class SimulationResult:
         extra_dof_names: names of the DOFs after 2n.
         status: ``"ok"`` or ``"window_incomplete"`` (the run ended before the window filled).
         n_steps: RK4 steps taken.
-        wall_time_s: kernel wall time [s] (compilation excluded when cached).
+        wall_time_s: kernel wall time [s] (compilation excluded).
         dt: the RK4 step [s].
     """
 
@@ -114,20 +114,13 @@ def kernel_inputs(case: dict):
     assembly = assemble(model, case["absorber"], switches, case["rpm"])
     chain = assembly.chain
     n = chain.n_points
-    chain_tuple = kernel.Chain(
-        chain.mass, chain.inertia, chain.length, chain.flex_c, chain.flex_g, chain.flex_p,
-        chain.internal_damping, chain.ground_stiffness, chain.ground_damping,
-        chain.ground_rot_stiffness, chain.ground_rot_damping,
-        chain.moment_right_factor, chain.moment_left_factor,
-    )
+    extra_inertia = np.asarray(assembly.extra_inertia, dtype=dtype)
+    dof_inertia = np.concatenate([chain.mass, chain.inertia, extra_inertia]).astype(dtype)
     force_params = force_parameters(case["model"]["excitation"], dtype, listing_pi=listing_pi)
     piston_points, phases = firing_phases(case["model"]["excitation"], switches["firing"], force_params.pi)
     couplings = assembly.couplings
-    kinds = np.array([c.kind for c in couplings], dtype=np.int64)
-    dof_a = np.array([c.dof_a for c in couplings], dtype=np.int64)
-    dof_b = np.array([c.dof_b for c in couplings], dtype=np.int64)
+    coupling_index = np.array([(c.kind, c.dof_a, c.dof_b) for c in couplings], dtype=np.int64).reshape(-1, 3)
     coef = np.array([c.coefficients for c in couplings], dtype=dtype).reshape(len(couplings), 2)
-    extra_inertia = np.asarray(assembly.extra_inertia, dtype=dtype)
     first_step, max_steps = window_steps(case)
     settings = kernel.Settings(
         f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
@@ -140,10 +133,11 @@ def kernel_inputs(case: dict):
         int(solver["n_samples"]), int(max_steps), bool(switches["integer_moments"]),
         bool(switches["time_drift"]), bool(switches["first_stage_zero_force"]),
     )
-    n_state = 2 * (2 * n + extra_inertia.shape[0])
+    n_dof = 2 * n + extra_inertia.shape[0]
     return dict(
-        state=np.zeros(n_state, dtype=dtype), chain=chain_tuple, extra_inertia=extra_inertia,
-        kinds=kinds, dof_a=dof_a, dof_b=dof_b, coef=coef, force_params=force_params,
+        q=np.zeros(n_dof, dtype=dtype), u=np.zeros(n_dof, dtype=dtype), chain=kernel.chain_matrix(chain),
+        dof_inertia=dof_inertia,
+        couplings=coupling_index, coef=coef, force_params=force_params,
         piston_points=piston_points, phases=phases, settings=settings, options=options,
         dt_exact=float(solver["dt"]), t_start_exact=float(solver["t_start"]),
     ), assembly
@@ -157,16 +151,20 @@ def simulate(case: dict) -> SimulationResult:
     """
     inputs, assembly = kernel_inputs(case)
     options = inputs["options"]
-    n_dof = inputs["state"].shape[0] // 2
-    positions = np.zeros((options.n_samples, n_dof), dtype=inputs["state"].dtype)
-    listing_time = np.zeros(options.n_samples, dtype=inputs["state"].dtype)
+    dtype = inputs["q"].dtype
+    positions = np.zeros((options.n_samples, inputs["q"].shape[0]), dtype=dtype)
+    listing_time = np.zeros(options.n_samples, dtype=dtype)
     steps = np.zeros(options.n_samples, dtype=np.int64)
+
+    def run(q, u, opts):
+        return kernel.integrate(
+            q, u, inputs["chain"], inputs["dof_inertia"], inputs["couplings"], inputs["coef"],
+            inputs["force_params"], inputs["piston_points"], inputs["phases"], inputs["settings"], opts,
+            inputs["dt_exact"], inputs["t_start_exact"], positions, listing_time, steps)
+
+    run(inputs["q"].copy(), inputs["u"].copy(), options._replace(max_steps=1))  # compile or load the cache
     start = wallclock.perf_counter()
-    status, recorded, n_steps = kernel.integrate(
-        inputs["state"], inputs["chain"], inputs["extra_inertia"], inputs["kinds"], inputs["dof_a"],
-        inputs["dof_b"], inputs["coef"], inputs["force_params"], inputs["piston_points"], inputs["phases"],
-        inputs["settings"], options, inputs["dt_exact"], inputs["t_start_exact"], positions, listing_time, steps,
-    )
+    status, recorded, n_steps = run(inputs["q"], inputs["u"], options)
     wall = wallclock.perf_counter() - start
     dt = float(case["solver"]["dt"])
     if status == kernel.STATUS_DIVERGED:

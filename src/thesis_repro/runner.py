@@ -1,0 +1,52 @@
+"""Run cases and write their NetCDF files (used by the CLI and the Snakemake rules)."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from .config import apply_overrides, case_config, load_config
+from .io import result_dataset, write_atomic
+from .simulate import DivergenceError, simulate, window_steps
+
+
+def rpm_label(rpm: float) -> str:
+    """File-name label of a speed: ``1500`` for 1500.0, ``1500.5`` otherwise."""
+    return str(int(rpm)) if float(rpm).is_integer() else repr(float(rpm))
+
+
+def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None) -> list[dict]:
+    """Effective, validated case configurations for ``speeds`` (all before any simulation)."""
+    cases = []
+    for rpm in speeds:
+        case = apply_overrides(case_config(config, design, rpm, fidelity), overrides)
+        window_steps(case)  # raises ValueError when the window cannot fit
+        cases.append(case)
+    return cases
+
+
+def run_cases(cases: list[dict], outputs: list[Path | str], log=sys.stderr) -> list[Path]:
+    """Simulate each case and write it atomically to the matching output path.
+
+    Prints one progress line per case to ``log``. A diverged case raises
+    :class:`~thesis_repro.simulate.DivergenceError` and writes nothing for that case.
+    """
+    if len(cases) != len(outputs):
+        raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
+    written = []
+    for index, (case, output) in enumerate(zip(cases, outputs), start=1):
+        label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
+        print(f"{label}: simulating ...", file=log, flush=True)
+        start = time.perf_counter()
+        result = simulate(case)
+        write_atomic(result_dataset(result, case), output)
+        print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step, "
+              f"{time.perf_counter() - start:.1f} s -> {output}"
+              + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
+              file=log, flush=True)
+        written.append(Path(output))
+    return written
+
+
+__all__ = ["DivergenceError", "load_config", "prepare_cases", "rpm_label", "run_cases"]
