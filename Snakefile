@@ -2,7 +2,7 @@
 # Rules stay thin: all logic lives in the thesis_repro package (src/thesis_repro).
 from pathlib import Path
 
-configfile: "config/config.yaml"
+configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"

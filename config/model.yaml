@@ -44,8 +44,10 @@ bearings:
   stiffness: 1.0e+6            # Ksp, lbf/in
   damping: 0.05                # damp, lbf*s/in
 
+# Constant external forces (none in the crankshaft; the thesis's static beam test uses one).
+static_loads: []                # list of {point, force}; force in lbf along +y
+
 excitation:
-  piston_points: [4, 8, 12, 16]
   max_torque: 2000.0           # Tmax, lbf*in
   crank_radius: 1.6            # Rcr, in
   rod_length: 3.55             # Lcr, in
@@ -57,7 +59,8 @@ excitation:
   breakpoints_listing: [3.14159, 3.31612, 6.10865, 6.45772, 9.07571, 9.77384, 11.1701, 12.56637]  # rad, as printed
   breakpoints_deg: [180, 190, 350, 370, 520, 560, 640, 720]   # deg, the text's angles
   listing_pi: 3.14159          # dimensionless, the listing's pi
-  # Firing phases (units of pi rad) added to the crank angle for each piston point.
+  # Firing schemes: the piston points and the phase (units of pi rad) added to the crank
+  # angle of each; the connecting-rod force acts on these points.
   firing:
     listing:                   # the code: 90 deg apart inside the 4-pi cycle
       - {point: 4, phase: 0.0}

@@ -122,6 +122,7 @@ def load_config(path: Path | str = DEFAULT_CONFIG, overrides: dict | None = None
     sources = {key: _resolve(config[f"{key}_file"], root) for key in ("model", "fidelities", "designs")}
     model = read_yaml(sources["model"])
     validate_against_schema(model, "model", str(sources["model"]))
+    _check_model_points(model, str(sources["model"]))
     fidelities = read_yaml(sources["fidelities"])
     validate_against_schema(fidelities, "fidelities", str(sources["fidelities"]))
     designs = read_yaml(sources["designs"])
@@ -141,6 +142,39 @@ def load_config(path: Path | str = DEFAULT_CONFIG, overrides: dict | None = None
                               f"allowed: {', '.join(sorted(fidelities))}")
     return {**config, "model": model, "fidelity_table": fidelities, "design_table": designs,
             "sources": {k: str(v) for k, v in sources.items()}}
+
+
+def _model_point_lists(model: dict):
+    """(field path, point list) of every list of mass points in a model config."""
+    for scheme in ("code", "table2"):
+        for i, entry in enumerate(model["crank_web_masses"][scheme]):
+            yield f"crank_web_masses.{scheme}.{i}.points", entry["points"]
+    yield "piston_mass_addition.points", model["piston_mass_addition"]["points"]
+    for i, entry in enumerate(model["crank_web_inertia"]):
+        yield f"crank_web_inertia.{i}.points", entry["points"]
+    yield "bearings.points", model["bearings"]["points"]
+    for i, entry in enumerate(model.get("static_loads", [])):
+        yield f"static_loads.{i}.point", [entry["point"]]
+    for scheme, entries in model["excitation"]["firing"].items():
+        for i, entry in enumerate(entries):
+            yield f"excitation.firing.{scheme}.{i}.point", [entry["point"]]
+
+
+def load_workflow_config(snakemake_config: dict) -> dict:
+    """The configuration as the Snakemake workflow sees it: the repository's
+    ``config/config.yaml`` with Snakemake's ``config`` (``--configfile``, ``--config``)
+    applied on top, then validated like :func:`load_config`."""
+    return load_config(DEFAULT_CONFIG, overrides=snakemake_config)
+
+
+def _check_model_points(model: dict, source: str) -> None:
+    """Every mass point named in the model must exist (1 … shaft.n_points)."""
+    n = model["shaft"]["n_points"]
+    for field, points in _model_point_lists(model):
+        for point in points:
+            if point > n:
+                raise ConfigError(f"{source}: {field}: point {point} does not exist; allowed: 1 to {n} "
+                                  f"(shaft.n_points)")
 
 
 def _check_fidelity(name: str, fidelity: dict, model: dict, source: str) -> None:
@@ -193,13 +227,28 @@ def override_keys(case: dict) -> dict[str, tuple[str, ...]]:
     return keys
 
 
+def _parse_value(text: str):
+    """A ``--set`` value: YAML scalars (true, 0.9, velocity), plus numbers like ``2e6``
+    that YAML 1.1 would read as strings."""
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value
+
+
 def apply_overrides(case: dict, assignments: list[str] | None, config: dict | None = None) -> dict:
     """Apply ``KEY=VALUE`` overrides to a case configuration and re-validate it.
 
     ``KEY`` is a short name (a design parameter, a solver setting or a switch, e.g.
     ``bdamp``, ``t_skip``, ``float32``) or a dotted path into the case
     (``model.bearings.stiffness``). ``VALUE`` is parsed as YAML (numbers, booleans,
-    strings). An unknown key raises :class:`ConfigError` listing the allowed short names.
+    strings; ``2e6`` is a number). An unknown key raises :class:`ConfigError` listing the allowed short names.
     """
     case = copy.deepcopy(case)
     short = override_keys(case)
@@ -208,10 +257,7 @@ def apply_overrides(case: dict, assignments: list[str] | None, config: dict | No
         key = key.strip()
         if not sep or not key:
             raise ConfigError(f"--set {assignment!r}: expected KEY=VALUE")
-        try:
-            value = yaml.safe_load(text)
-        except yaml.YAMLError:
-            value = text
+        value = _parse_value(text)
         path = short.get(key) or tuple(key.split("."))
         if len(path) == 1 and path[0] not in case:
             raise ConfigError(f"--set {key}: unknown key; allowed: {', '.join(sorted(short))} "
@@ -235,6 +281,7 @@ def validate_case(case: dict) -> None:
     if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not rpm > 0 or not math.isfinite(rpm):
         raise ConfigError(f"case: field 'rpm': {rpm!r} must be a positive number of rev/min")
     validate_against_schema(case["model"], "model", "case model")
+    _check_model_points(case["model"], "case model")
     validate_against_schema({case["fidelity"]: {"switches": case["switches"], "solver": case["solver"]}},
                             "fidelities", "case")
     _check_fidelity(case["fidelity"], {"switches": case["switches"], "solver": case["solver"]},

@@ -47,7 +47,8 @@ GROUND_ROT_STIFFNESS = 8  # k_θ [lbf·in/rad]
 GROUND_ROT_DAMPING = 9    # c_θ [lbf·in·s/rad]
 MOMENT_RIGHT_FACTOR = 10  # a in J θ'' = a M^R − b M^L [-]
 MOMENT_LEFT_FACTOR = 11   # b [-]
-CHAIN_ROWS = 12
+EXTERNAL_FORCE = 12       # constant external force along +y [lbf] (static tests; 0 otherwise)
+CHAIN_ROWS = 13
 
 
 def chain_matrix(model) -> np.ndarray:
@@ -56,7 +57,7 @@ def chain_matrix(model) -> np.ndarray:
             model.flex_g * model.flex_c - model.flex_p * model.flex_p,  # DEMM = g*C - P**2
             model.internal_damping, model.ground_stiffness, model.ground_damping,
             model.ground_rot_stiffness, model.ground_rot_damping,
-            model.moment_right_factor, model.moment_left_factor]
+            model.moment_right_factor, model.moment_left_factor, model.external_force]
     return np.ascontiguousarray(np.vstack(rows).astype(model.dtype))
 
 #: Integration settings, scalars of the working dtype except where noted:
@@ -198,9 +199,11 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
                 moment_right[j] = mr
                 damper_force[j + 1] = chain[INTERNAL_DAMPING, j] * (u[j] - u[j + 1])
             for p in range(n):
-                # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155)
+                # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155),
+                # plus a constant external force (adding 0 changes no bit of the listing's value)
                 load[p] = (shear_left[p] - shear_left[p + 1] + (damper_force[p] - damper_force[p + 1])
-                           - chain[GROUND_STIFFNESS, p] * q[p] - chain[GROUND_DAMPING, p] * u[p] - forces[p])
+                           - chain[GROUND_STIFFNESS, p] * q[p] - chain[GROUND_DAMPING, p] * u[p] - forces[p]
+                           + chain[EXTERNAL_FORCE, p])
                 # eq. (2): J θ'' = M^R_i − M^L_i   (listing loop 160), plus ground terms
                 load[n + p] = (chain[MOMENT_RIGHT_FACTOR, p] * moment_right[p]
                                - chain[MOMENT_LEFT_FACTOR, p] * moment_left[p]

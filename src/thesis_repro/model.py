@@ -37,7 +37,7 @@ class ChainModel:
         ground_rot_damping: c_θ, rotational damper to ground, lbf·in·s/rad.
         moment_right_factor, moment_left_factor: factors of M^R and M^L in the rotation
             equation J θ'' = a M^R − b M^L (1 and 1 for a beam; absorber quirks change them).
-        piston_points: 0-based indices of the points that carry a connecting-rod force.
+        external_force: constant external force on each point along +y, lbf (static tests).
         mass_density: RO = weight density / gravity, lbf·s²/in⁴ (for absorber geometry).
         youngs_modulus: E, lbf/in².
         damping_ratio: ZETACS of the inter-point damping, dimensionless.
@@ -58,7 +58,7 @@ class ChainModel:
     ground_rot_damping: np.ndarray
     moment_right_factor: np.ndarray
     moment_left_factor: np.ndarray
-    piston_points: np.ndarray
+    external_force: np.ndarray
     mass_density: np.generic
     youngs_modulus: np.generic
     damping_ratio: np.generic
@@ -178,7 +178,9 @@ def build_crankshaft(model_config: dict, dtype=np.float32, *, listing_pi: bool =
         ground_k[point - 1] = f(bearings["stiffness"])
         ground_c[point - 1] = f(bearings["damping"])
 
-    pistons = np.array([p - 1 for p in model_config["excitation"]["piston_points"]], dtype=np.int64)
+    external = np.zeros(n, dtype=dtype)
+    for load in model_config.get("static_loads", []):
+        external[load["point"] - 1] = f(load["force"])
     return ChainModel(
         mass=mass,
         inertia=inertia,
@@ -194,7 +196,7 @@ def build_crankshaft(model_config: dict, dtype=np.float32, *, listing_pi: bool =
         ground_rot_damping=np.zeros(n, dtype=dtype),
         moment_right_factor=np.ones(n, dtype=dtype),
         moment_left_factor=np.ones(n, dtype=dtype),
-        piston_points=pistons,
+        external_force=external,
         mass_density=mass_density,
         youngs_modulus=youngs,
         damping_ratio=zeta,

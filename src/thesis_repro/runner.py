@@ -6,7 +6,7 @@ import sys
 import time
 from pathlib import Path
 
-from .config import apply_overrides, case_config, load_config
+from .config import ConfigError, apply_overrides, case_config, load_config, load_workflow_config
 from .io import result_dataset, write_atomic
 from .simulate import DivergenceError, simulate, window_steps
 
@@ -49,4 +49,23 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=sys.stderr) -> l
     return written
 
 
-__all__ = ["DivergenceError", "load_config", "prepare_cases", "rpm_label", "run_cases"]
+def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, outputs, log_path) -> None:
+    """One Snakemake job: validate every case first, then simulate them one by one.
+
+    Progress goes to ``log_path``. A configuration error or a diverged case ends the
+    process with exit status 1 and a one-line message (in the log and on stderr) instead
+    of a traceback; files of cases already finished stay, the failed one is not written.
+    """
+    with open(log_path, "w") as log:
+        try:
+            config = load_workflow_config(snakemake_config)
+            cases = prepare_cases(config, design, fidelity, speeds)
+            run_cases(cases, outputs, log=log)
+        except (ConfigError, DivergenceError, ValueError) as error:
+            message = f"thesis-repro: {type(error).__name__}: {error}"
+            print(message, file=log)
+            print(message, file=sys.stderr)
+            raise SystemExit(1) from None
+
+
+__all__ = ["DivergenceError", "load_config", "prepare_cases", "rpm_label", "run_cases", "run_job"]

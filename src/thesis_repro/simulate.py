@@ -143,13 +143,23 @@ def kernel_inputs(case: dict):
     ), assembly
 
 
-def simulate(case: dict) -> SimulationResult:
+def simulate(case: dict, initial_positions=None) -> SimulationResult:
     """Integrate one case and return its output window.
+
+    ``initial_positions`` (optional, one value per DOF: displacements [in], rotations
+    [rad], extra DOFs [rad]) starts the run from a deformed, resting state; the default is
+    the listing's zero state.
 
     Raises :class:`DivergenceError` if the state turns non-finite or exceeds
     ``solver.amplitude_limit`` (nothing is returned, so nothing can be written).
     """
     inputs, assembly = kernel_inputs(case)
+    if initial_positions is not None:
+        initial = np.asarray(initial_positions, dtype=inputs["q"].dtype)
+        if initial.shape != inputs["q"].shape:
+            raise ValueError(f"initial_positions: expected {inputs['q'].shape[0]} values (one per DOF), "
+                             f"got shape {initial.shape}")
+        inputs["q"][:] = initial
     options = inputs["options"]
     dtype = inputs["q"].dtype
     positions = np.zeros((options.n_samples, inputs["q"].shape[0]), dtype=dtype)

@@ -1,11 +1,11 @@
 # Configuration: loaded and validated (workflow/schemas/) before any job is scheduled.
 import sys
 
-from thesis_repro.config import ConfigError, load_config
+from thesis_repro.config import ConfigError, load_workflow_config
 from thesis_repro.runner import rpm_label
 
 try:
-    SETTINGS = load_config("config/config.yaml", overrides=config)
+    SETTINGS = load_workflow_config(config)
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 

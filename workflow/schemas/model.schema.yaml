@@ -8,7 +8,6 @@ $defs:
   nonnegative: {type: number, minimum: 0}
   points:
     type: array
-    minItems: 1
     uniqueItems: true
     items: {type: integer, minimum: 1}
   web_masses:
@@ -60,6 +59,15 @@ properties:
         b: {$ref: "#/$defs/positive", unit: in}
         d: {$ref: "#/$defs/nonnegative", unit: in}
   piston_inertia_radius: {$ref: "#/$defs/nonnegative", unit: in}
+  static_loads:
+    type: array
+    items:
+      type: object
+      additionalProperties: false
+      required: [point, force]
+      properties:
+        point: {type: integer, minimum: 1}
+        force: {type: number, unit: lbf}
   bearings:
     type: object
     additionalProperties: false
@@ -71,10 +79,9 @@ properties:
   excitation:
     type: object
     additionalProperties: false
-    required: [piston_points, max_torque, crank_radius, rod_length, small_force, exhaust_torque_fraction,
+    required: [max_torque, crank_radius, rod_length, small_force, exhaust_torque_fraction,
                tail_torque_fraction, cosine_offset, breakpoints_listing, breakpoints_deg, listing_pi, firing]
     properties:
-      piston_points: {$ref: "#/$defs/points"}
       max_torque: {type: number, unit: lbf*in}
       crank_radius: {$ref: "#/$defs/positive", unit: in}
       rod_length: {$ref: "#/$defs/positive", unit: in}
@@ -89,7 +96,6 @@ properties:
         type: object
         additionalProperties:
           type: array
-          minItems: 1
           items:
             type: object
             additionalProperties: false
