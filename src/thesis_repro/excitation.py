@@ -91,7 +91,8 @@ def connecting_rod_force(angle, p):
     of ``angle`` and ``p`` and follows the listing's operation order.
     """
     angle = wrap_cycle(angle, p)
-    theta = p.crank_radius / p.rod_length * math.sin(angle)  # connecting-rod angle (approx.)
+    sin_angle = math.sin(angle)  # computed once: SIN(CSphangl) of the listing, reused below
+    theta = p.crank_radius / p.rod_length * sin_angle  # connecting-rod angle (approx.)
     if angle <= p.b1:
         region = 1
     elif angle <= p.b2:
@@ -115,9 +116,9 @@ def connecting_rod_force(angle, p):
     if region == 4:
         return p.max_torque * math.sin(angle + p.pi)
     if region == 5:
-        return p.small_force * math.sin(angle)
+        return p.small_force * sin_angle
     if region == 1:
-        torque = p.max_torque * math.sin(angle)
+        torque = p.max_torque * sin_angle
     elif region == 3:
         torque = p.exhaust_fraction * p.max_torque
     else:

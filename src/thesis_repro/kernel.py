@@ -82,33 +82,6 @@ _JIT = dict(cache=True, error_model="numpy")
 
 
 @njit(**_JIT)
-def element_shear_moment(y_left, y_right, theta_left, theta_right, length, flex_c, flex_g, flex_p, demm,
-                         integer_moments):
-    """Shear and end moments of one beam element from its end displacements (eqs. 3–8).
-
-    For the element between points i−1 and i (listing loop 150, scalars only)::
-
-        R = y_i − y_{i−1} − L θ_{i−1}        S = θ_i − θ_{i−1}
-        M^L_i = (−R P + S C) / (g C − P²)       [lbf·in]
-        V^L_i = (P S − g R) / (g C − P²)        [lbf]
-        M^R_{i−1} = M^L_i − L V^L_i             [lbf·in]   (eq. 6)
-
-    With ``integer_moments`` both moments are truncated toward zero, as the listing's
-    implicitly INTEGER ``ML`` and ``MR`` are. Returns ``(M^L_i, V^L_i, M^R_{i−1})``.
-    """
-    r = y_right - y_left - length * theta_left
-    s = theta_right - theta_left
-    moment_left = (-r * flex_p + s * flex_c) / demm
-    if integer_moments:
-        moment_left = np.trunc(moment_left)
-    shear_left = (flex_p * s - flex_g * r) / demm
-    moment_right = moment_left - length * shear_left
-    if integer_moments:
-        moment_right = np.trunc(moment_right)
-    return moment_left, shear_left, moment_right
-
-
-@njit(**_JIT)
 def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_points, phases,
               settings, options, dt_exact, t_start_exact, out_positions, out_time, out_step):
     """Fixed-step RK4 with the listing's stage structure and output logic.
@@ -133,7 +106,7 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
 
     The whole step is one function on purpose: passing arrays to helper functions in the
     hot loop makes numba reference-count them on every call, which costs more than the
-    physics. Helpers take scalars only.
+    physics (the only helper, ``connecting_rod_force``, takes scalars).
 
     ``q0``, ``u0`` (positions, rates) are the initial state and receive the final one.
     Returns ``(status, n_recorded, n_steps)``; ``out_positions[k]`` receives all DOF
@@ -189,14 +162,25 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
                     u[i] = accels[stage - 1, i] * factor + zu[i]
             for i in range(n_dof):
                 rates[stage, i] = u[i]
-            # ---- label 10: forces and moments of every beam element (loop 150) ----
+            # ---- label 10: forces and moments of every beam element (loop 150), eqs. 3-8 ----
+            # R = y_{j+1} - y_j - L θ_j, S = θ_{j+1} - θ_j; M^L = (-R P + S C)/(g C - P²),
+            # V^L = (P S - g R)/(g C - P²), M^R = M^L - L V^L (eq. 6). With integer_moments
+            # ML and MR are truncated toward zero (implicitly INTEGER in the listing). Short
+            # branch-free loops, so that numba/LLVM vectorise them.
             for j in range(n - 1):
-                ml, vl, mr = element_shear_moment(
-                    q[j], q[j + 1], q[n + j], q[n + j + 1], chain[LENGTH, j], chain[FLEX_C, j],
-                    chain[FLEX_G, j], chain[FLEX_P, j], chain[DEMM, j], options.integer_moments)
-                moment_left[j + 1] = ml
-                shear_left[j + 1] = vl
-                moment_right[j] = mr
+                r = q[j + 1] - q[j] - chain[LENGTH, j] * q[n + j]
+                s = q[n + j + 1] - q[n + j]
+                moment_left[j + 1] = (-r * chain[FLEX_P, j] + s * chain[FLEX_C, j]) / chain[DEMM, j]
+                shear_left[j + 1] = (chain[FLEX_P, j] * s - chain[FLEX_G, j] * r) / chain[DEMM, j]
+            if options.integer_moments:
+                for j in range(n - 1):
+                    moment_left[j + 1] = np.trunc(moment_left[j + 1])
+            for j in range(n - 1):
+                moment_right[j] = moment_left[j + 1] - chain[LENGTH, j] * shear_left[j + 1]
+            if options.integer_moments:
+                for j in range(n - 1):
+                    moment_right[j] = np.trunc(moment_right[j])
+            for j in range(n - 1):
                 damper_force[j + 1] = chain[INTERNAL_DAMPING, j] * (u[j] - u[j + 1])
             for p in range(n):
                 # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155),
@@ -204,6 +188,7 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
                 load[p] = (shear_left[p] - shear_left[p + 1] + (damper_force[p] - damper_force[p + 1])
                            - chain[GROUND_STIFFNESS, p] * q[p] - chain[GROUND_DAMPING, p] * u[p] - forces[p]
                            + chain[EXTERNAL_FORCE, p])
+            for p in range(n):
                 # eq. (2): J θ'' = M^R_i − M^L_i   (listing loop 160), plus ground terms
                 load[n + p] = (chain[MOMENT_RIGHT_FACTOR, p] * moment_right[p]
                                - chain[MOMENT_LEFT_FACTOR, p] * moment_left[p]
