@@ -27,10 +27,19 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 STATUS_WINDOW_INCOMPLETE = 2
 
-#: Kinds of coupling element between two DOFs (see :func:`coupling_torques`).
-COUPLING_VISCOUS = 1      # torque c (ω_a − ω_b): −on a, +on b           coef0 = c [lbf·in·s/rad]
-COUPLING_CENTRIFUGAL = 2  # torque −(K sin θ_a) Ω² on a                   coef0 = K [lbf·s²·in], coef1 = Ω² [1/s²]
-COUPLING_VOIGT = 3        # elastomer torque between a (disk) and b (ring), see absorbers.elastomer
+#: Kinds of coupling element (rows of ``couplings``: kind, dof_a, dof_b, dof_c; ``coef``
+#: holds up to four coefficients per element). Loads are added in element order, after
+#: the chain's own terms and before the division by mass or inertia.
+COUPLING_VISCOUS = 1      # torque c (ω_a − ω_b): −on a, +on b. coef0 = c [lbf·in·s/rad]
+COUPLING_CENTRIFUGAL = 2  # torque −(K sin θ_a) Ω² on a. coef0 = K [lbf·s²·in], coef1 = Ω² [1/s²]
+COUPLING_VOIGT = 3        # Voigt elastomer between a (disk) and b (ring): strain ε = r/h (sin θ_a − sin θ_b),
+                          # torque T = A' (G' ε + μ r/h (ω_a − ω_b)): −T on a, +T on b.
+                          # coef0 = A' = area·arm/4 [in³], coef1 = G' [lbf/in²], coef2 = r/h [-],
+                          # coef3 = μ r/h [lbf·s/in²]
+COUPLING_VOIGT_LISTING = 4  # as COUPLING_VOIGT, but b receives A' (G' ε + μ r/h (ω_b − ω_a)): the
+                            # elastomer listing's anti-dissipative ring damping sign
+COUPLING_DAMPER_FORCE = 5   # force coef0 (v_b − v_c) on a [lbf]: a damper whose velocities are
+                            # taken from other DOFs (the elastomer listing's ring, CD(19)*(Y(18)−Y(20)))
 
 #: Rows of the chain matrix (shape (CHAIN_ROWS, n), working dtype), one column per point
 #: or per element j (joining points j and j+1). One 2-D array instead of thirteen 1-D ones
@@ -48,7 +57,8 @@ GROUND_ROT_DAMPING = 9    # c_θ [lbf·in·s/rad]
 MOMENT_RIGHT_FACTOR = 10  # a in J θ'' = a M^R − b M^L [-]
 MOMENT_LEFT_FACTOR = 11   # b [-]
 EXTERNAL_FORCE = 12       # constant external force along +y [lbf] (static tests; 0 otherwise)
-CHAIN_ROWS = 13
+LEFT_DAMPER_FACTOR = 13   # factor of the left inter-point damper in a point's equation [-] (1 normally)
+CHAIN_ROWS = 14
 
 
 def chain_matrix(model) -> np.ndarray:
@@ -57,7 +67,8 @@ def chain_matrix(model) -> np.ndarray:
             model.flex_g * model.flex_c - model.flex_p * model.flex_p,  # DEMM = g*C - P**2
             model.internal_damping, model.ground_stiffness, model.ground_damping,
             model.ground_rot_stiffness, model.ground_rot_damping,
-            model.moment_right_factor, model.moment_left_factor, model.external_force]
+            model.moment_right_factor, model.moment_left_factor, model.external_force,
+            model.left_damper_factor]
     return np.ascontiguousarray(np.vstack(rows).astype(model.dtype))
 
 #: Integration settings, scalars of the working dtype except where noted:
@@ -96,7 +107,7 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
     is ``t_start + n h`` computed exactly (``dt_exact``, ``t_start_exact`` in float64).
 
     Derivatives (listing label 10) are equations (1) and (2) for every point, plus the
-    absorber's coupling elements (``couplings[e] = (kind, dof_a, dof_b)``, ``coef[e]``).
+    absorber's coupling elements (``couplings[e] = (kind, dof_a, dof_b, dof_c)``, ``coef[e]``).
 
     A sample is taken after step ``n`` when ``n % sample_every == sample_offset``, the
     listing time exceeds ``t_skip`` and ``n >= first_sample_step``; the run stops after
@@ -185,7 +196,8 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
             for p in range(n):
                 # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155),
                 # plus a constant external force (adding 0 changes no bit of the listing's value)
-                load[p] = (shear_left[p] - shear_left[p + 1] + (damper_force[p] - damper_force[p + 1])
+                load[p] = (shear_left[p] - shear_left[p + 1]
+                           + (chain[LEFT_DAMPER_FACTOR, p] * damper_force[p] - damper_force[p + 1])
                            - chain[GROUND_STIFFNESS, p] * q[p] - chain[GROUND_DAMPING, p] * u[p] - forces[p]
                            + chain[EXTERNAL_FORCE, p])
             for p in range(n):
@@ -197,14 +209,24 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
             for d in range(2 * n, n_dof):
                 load[d] = zero
             for e in range(couplings.shape[0]):
+                kind = couplings[e, 0]
                 a = couplings[e, 1]
-                if couplings[e, 0] == COUPLING_VISCOUS:
-                    b = couplings[e, 2]
+                b = couplings[e, 2]
+                if kind == COUPLING_VISCOUS:
                     torque = coef[e, 0] * (u[a] - u[b])
                     load[a] = load[a] - torque
                     load[b] = load[b] + torque
-                elif couplings[e, 0] == COUPLING_CENTRIFUGAL:
+                elif kind == COUPLING_CENTRIFUGAL:
                     load[a] = load[a] - coef[e, 0] * math.sin(q[a]) * coef[e, 1]
+                elif kind == COUPLING_VOIGT or kind == COUPLING_VOIGT_LISTING:
+                    strain = coef[e, 2] * (math.sin(q[a]) - math.sin(q[b]))
+                    relative_rate = u[a] - u[b]
+                    load[a] = load[a] - coef[e, 0] * (coef[e, 1] * strain + coef[e, 3] * relative_rate)
+                    if kind == COUPLING_VOIGT_LISTING:
+                        relative_rate = u[b] - u[a]
+                    load[b] = load[b] + coef[e, 0] * (coef[e, 1] * strain + coef[e, 3] * relative_rate)
+                elif kind == COUPLING_DAMPER_FORCE:
+                    load[a] = load[a] + coef[e, 0] * (u[b] - u[couplings[e, 3]])
             for d in range(n_dof):
                 accels[stage, d] = load[d] / dof_inertia[d]
         # Z = Z + D1*(YD(1) + YD(4) + 2*(YD(3) + YD(2)))/6   (loop 165)

@@ -38,6 +38,8 @@ class ChainModel:
         moment_right_factor, moment_left_factor: factors of M^R and M^L in the rotation
             equation J θ'' = a M^R − b M^L (1 and 1 for a beam; absorber quirks change them).
         external_force: constant external force on each point along +y, lbf (static tests).
+        left_damper_factor: factor of the damper to the previous point in each point's
+            translational equation (1; an absorber quirk may switch it off), dimensionless.
         mass_density: RO = weight density / gravity, lbf·s²/in⁴ (for absorber geometry).
         youngs_modulus: E, lbf/in².
         damping_ratio: ZETACS of the inter-point damping, dimensionless.
@@ -59,6 +61,7 @@ class ChainModel:
     moment_right_factor: np.ndarray
     moment_left_factor: np.ndarray
     external_force: np.ndarray
+    left_damper_factor: np.ndarray
     mass_density: np.generic
     youngs_modulus: np.generic
     damping_ratio: np.generic
@@ -197,6 +200,7 @@ def build_crankshaft(model_config: dict, dtype=np.float32, *, listing_pi: bool =
         moment_right_factor=np.ones(n, dtype=dtype),
         moment_left_factor=np.ones(n, dtype=dtype),
         external_force=external,
+        left_damper_factor=np.ones(n, dtype=dtype),
         mass_density=mass_density,
         youngs_modulus=youngs,
         damping_ratio=zeta,

@@ -119,8 +119,11 @@ def kernel_inputs(case: dict):
     force_params = force_parameters(case["model"]["excitation"], dtype, listing_pi=listing_pi)
     piston_points, phases = firing_phases(case["model"]["excitation"], switches["firing"], force_params.pi)
     couplings = assembly.couplings
-    coupling_index = np.array([(c.kind, c.dof_a, c.dof_b) for c in couplings], dtype=np.int64).reshape(-1, 3)
-    coef = np.array([c.coefficients for c in couplings], dtype=dtype).reshape(len(couplings), 2)
+    coupling_index = np.array([(c.kind, c.dof_a, c.dof_b, getattr(c, "dof_c", -1)) for c in couplings],
+                              dtype=np.int64).reshape(-1, 4)
+    coef = np.zeros((len(couplings), 4), dtype=dtype)
+    for row, c in enumerate(couplings):
+        coef[row, :len(c.coefficients)] = [dtype(v) for v in c.coefficients]
     first_step, max_steps = window_steps(case)
     settings = kernel.Settings(
         f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
