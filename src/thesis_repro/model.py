@@ -94,19 +94,23 @@ def circular_section(outer_diameter, inner_diameter, pi):
     return area, second_moment
 
 
-def element_flexibilities(length, youngs_modulus, pi, outer_diameter, inner_diameter):
-    """Flexibilities (C, g, P) of one beam element, in the listing's order.
+def flexibilities(length, ei):
+    """Flexibilities of a beam element of length L [in] and bending stiffness EI [lbf·in²].
 
-    ``EI = E*pi*(OD**4 - ID**4)/64``; ``C = L**3/(3*EI)``; ``g = L/EI``; ``P = L**2/(2*EI)``.
-    Units: C in/lbf, g 1/(lbf·in), P 1/lbf.
+    ``C = L**3/(3*EI)`` [in/lbf], ``g = L/EI`` [1/(lbf·in)], ``P = L**2/(2*EI)`` [1/lbf].
+    """
+    return length * length * length / (3 * ei), length / ei, length * length / (2 * ei)
+
+
+def element_flexibilities(length, youngs_modulus, pi, outer_diameter, inner_diameter):
+    """Flexibilities (C, g, P) and EI of a circular beam element, in the listing's order.
+
+    ``EI = E*pi*(OD**4 - ID**4)/64`` [lbf·in²], then :func:`flexibilities`.
     """
     od2 = outer_diameter * outer_diameter
     id2 = inner_diameter * inner_diameter
     ei = youngs_modulus * pi * (od2 * od2 - id2 * id2) / 64
-    flex_c = length * length * length / (3 * ei)
-    flex_g = length / ei
-    flex_p = length * length / (2 * ei)
-    return flex_c, flex_g, flex_p, ei
+    return (*flexibilities(length, ei), ei)
 
 
 def disk_inertia(mass, length, mass_density, pi, outer_diameter, inner_diameter):
@@ -206,6 +210,40 @@ def build_crankshaft(model_config: dict, dtype=np.float32, *, listing_pi: bool =
         damping_ratio=zeta,
         pi=pi,
     )
+
+
+def append_point(model: ChainModel, mass, inertia, element_length, element_ei) -> ChainModel:
+    """The chain with one more point at its end, joined by a new beam element.
+
+    ``mass`` [lbf·s²/in] and ``inertia`` [lbf·in·s²] of the new point; the element from
+    the old last point has length [in] and bending stiffness EI [lbf·in²]. Its damper CD is
+    computed from the new point's mass, as the listing's loop 110 does.
+    """
+    f = model.dtype.type
+    last = model.n_points - 1
+    flex_c, flex_g, flex_p = flexibilities(f(element_length), f(element_ei))
+
+    def grown(array, new_value, element_value=None):
+        out = np.append(array, array.dtype.type(new_value))
+        if element_value is not None:
+            out[last] = element_value
+        return out
+
+    longer = model.with_updates(
+        mass=grown(model.mass, mass), inertia=grown(model.inertia, inertia),
+        length=grown(model.length, model.length[last], f(element_length)),
+        flex_c=grown(model.flex_c, model.flex_c[last], flex_c),
+        flex_g=grown(model.flex_g, model.flex_g[last], flex_g),
+        flex_p=grown(model.flex_p, model.flex_p[last], flex_p),
+        bending_stiffness=grown(model.bending_stiffness, model.bending_stiffness[last], f(element_ei)),
+        internal_damping=grown(model.internal_damping, 0),
+        ground_stiffness=grown(model.ground_stiffness, 0), ground_damping=grown(model.ground_damping, 0),
+        ground_rot_stiffness=grown(model.ground_rot_stiffness, 0),
+        ground_rot_damping=grown(model.ground_rot_damping, 0),
+        moment_right_factor=grown(model.moment_right_factor, 1), moment_left_factor=grown(model.moment_left_factor, 1),
+        external_force=grown(model.external_force, 0), left_damper_factor=grown(model.left_damper_factor, 1),
+    )
+    return recompute_internal_damping(longer, [last])
 
 
 def recompute_internal_damping(model: ChainModel, elements) -> ChainModel:
