@@ -13,6 +13,16 @@ thesis:
     bdamp_translation: displacement  # the listing's "- bdamp*Y(37)": a spring of bdamp lbf/in
     firing: listing               # phases 0, pi/2, pi, 3pi/2 (90 deg)
     crank_web_masses: code        # Mass(5) = 0.0045781, Mass(9) = 0.00735787
+    # absorber switches (docs/fidelity-switches.md, "Absorber switches")
+    flywheel_integer_dimensions: true  # IDF, Lf implicitly INTEGER: Lf = 1.25 stores 1, (IDF/2) integer division
+    roller_translation: missing   # the rollers' mass is not in point 19's equations (F = ma for 20 commented out)
+    roller_petroff_radius: diameter  # friction (viscous/clearen)*2*pi*Lr*ODR**3: the diameter where Petroff has r
+    roller_properties: listing    # the listing's excent, II(20), II(19) and one-roller DOF with a factor 2
+    elastomer_joint: listing_beam      # ring = point 20 on a beam element with the disk's section
+    elastomer_disk_moment: listing     # (ML(19) - ...)/II(19): +ML, no MR
+    elastomer_ring_damping_sign: listing  # ring gets mu*arm/thick*(Y(80)-Y(78)): anti-dissipative
+    elastomer_mu_precedence: true      # mu = Gpp / 2*pi*100 = 251.3 (left to right)
+    elastomer_geometry: listing        # arm = (ODIR-IDIR)/2 + IDIR, L(20) = DL, II(20) with ODD, II(9) with 2.25**2
   solver:
     dt: 1.0e-6                    # s, RK4 step D1
     t_start: 1.0e-6               # s, the listing's T = .000001
@@ -22,7 +32,7 @@ thesis:
     window: after_skip            # first n_samples samples with T > t_skip
     t_skip: 0.7                   # s (drifting listing time T)
     revolutions: 150              # run ends at T9 = revolutions / (rpm / 60)
-    amplitude_limit: 1.0          # in or rad; |state| beyond this stops the run as diverged
+    amplitude_limit: 1.0          # in or rad; a norm of all positions beyond this stops the run as diverged
 corrected:
   description: >-
     The physics done right: float64, exact time t = n dt, real moments, a velocity damper,
@@ -36,6 +46,15 @@ corrected:
     bdamp_translation: velocity
     firing: text
     crank_web_masses: code
+    flywheel_integer_dimensions: false
+    roller_translation: with_case
+    roller_petroff_radius: radius
+    roller_properties: consistent
+    elastomer_joint: elastomer_only
+    elastomer_disk_moment: beam
+    elastomer_ring_damping_sign: dissipative
+    elastomer_mu_precedence: false
+    elastomer_geometry: exact
   solver:
     dt: 1.0e-6
     t_start: 0.0

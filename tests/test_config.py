@@ -137,7 +137,7 @@ def test_bad_overrides(project_config, assignment, fragments):
 
 
 @pytest.mark.parametrize("design, rpm, fidelity, fragment", [
-    ("ideal_7", 3000, "thesis", "allowed: free_end"),
+    ("ideal_7", 3000, "thesis", "allowed: .*free_end"),
     ("free_end", -100, "thesis", "rpm"),
     ("free_end", "fast", "thesis", "rpm"),
     ("free_end", 3000, "exact", "allowed: corrected, thesis"),

@@ -112,8 +112,8 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
     A sample is taken after step ``n`` when ``n % sample_every == sample_offset``, the
     listing time exceeds ``t_skip`` and ``n >= first_sample_step``; the run stops after
     ``n_samples`` samples, at the first step with time beyond ``t_end``, after
-    ``max_steps``, or when a position is not finite or exceeds ``amplitude_limit``
-    (checked at every sampling step).
+    ``max_steps``, or when the positions are not finite or their Euclidean norm exceeds
+    ``amplitude_limit`` (checked after every step).
 
     The whole step is one function on purpose: passing arrays to helper functions in the
     hot loop makes numba reference-count them on every call, which costs more than the
@@ -141,6 +141,7 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
     scalar = np.zeros(1, dtype=dtype)            # casts float64 times to the working dtype
     zero = scalar[0]
     half_step = settings.dt * settings.half      # D1 * .5
+    limit_squared = settings.amplitude_limit * settings.amplitude_limit
     time = settings.t_start
     if not options.first_stage_zero_force:
         crank_angle = time * settings.speed * settings.two * force_params.pi / settings.sixty
@@ -234,12 +235,14 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
             zq[i] = zq[i] + settings.dt * (rates[0, i] + rates[3, i] + settings.two * (rates[2, i] + rates[1, i])) / settings.six
             zu[i] = zu[i] + settings.dt * (accels[0, i] + accels[3, i] + settings.two * (accels[2, i] + accels[1, i])) / settings.six
         step += 1
+        sum_squares = zero  # Inf and NaN propagate into the sum
+        for d in range(n_dof):
+            sum_squares = sum_squares + zq[d] * zq[d]
+        if not (sum_squares <= limit_squared):  # beyond the bound, Inf or NaN
+            q0[:] = zq
+            u0[:] = zu
+            return STATUS_DIVERGED, recorded, step
         if step % options.sample_every == options.sample_offset:
-            for d in range(n_dof):
-                if not (abs(zq[d]) <= settings.amplitude_limit):  # also catches NaN
-                    q0[:] = zq
-                    u0[:] = zu
-                    return STATUS_DIVERGED, recorded, step
             if time > settings.t_skip and step >= options.first_sample_step and recorded < options.n_samples:
                 for d in range(n_dof):
                     out_positions[recorded, d] = zq[d]

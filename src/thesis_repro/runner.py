@@ -26,14 +26,15 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
     return cases
 
 
-def run_cases(cases: list[dict], outputs: list[Path | str], log=sys.stderr) -> list[Path]:
+def run_cases(cases: list[dict], outputs: list[Path | str], log=None) -> list[Path]:
     """Simulate each case and write it atomically to the matching output path.
 
-    Prints one progress line per case to ``log``. A diverged case raises
+    Prints one progress line per case to ``log`` (default: standard error). A diverged case raises
     :class:`~thesis_repro.simulate.DivergenceError` and writes nothing for that case.
     """
     if len(cases) != len(outputs):
         raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
+    log = sys.stderr if log is None else log
     written = []
     for index, (case, output) in enumerate(zip(cases, outputs), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"

@@ -119,7 +119,7 @@ def kernel_inputs(case: dict):
     force_params = force_parameters(case["model"]["excitation"], dtype, listing_pi=listing_pi)
     piston_points, phases = firing_phases(case["model"]["excitation"], switches["firing"], force_params.pi)
     couplings = assembly.couplings
-    coupling_index = np.array([(c.kind, c.dof_a, c.dof_b, getattr(c, "dof_c", -1)) for c in couplings],
+    coupling_index = np.array([(c.kind, c.dof_a, c.dof_b, c.dof_c) for c in couplings],
                               dtype=np.int64).reshape(-1, 4)
     coef = np.zeros((len(couplings), 4), dtype=dtype)
     for row, c in enumerate(couplings):

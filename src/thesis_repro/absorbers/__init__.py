@@ -16,9 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
 
-from ..model import ChainModel
+from ..model import ChainModel, recompute_internal_damping
 
 
 @dataclass(frozen=True)
@@ -36,14 +35,16 @@ class Parameter:
 class Coupling:
     """A coupling element between DOFs (kinds: see :mod:`thesis_repro.kernel`).
 
-    ``dof_a``/``dof_b`` are kernel DOF indices (chain translations 0…n−1, rotations
-    n…2n−1, extra DOFs from 2n); ``coefficients`` are in the units the kind documents.
+    ``dof_a``/``dof_b``/``dof_c`` are kernel DOF indices (chain translations 0…n−1,
+    rotations n…2n−1, extra DOFs from 2n; ``dof_c`` only for kinds that use a third DOF);
+    ``coefficients`` (up to four) are in the units the kind documents.
     """
 
     kind: int
     dof_a: int
     dof_b: int
-    coefficients: tuple[float, float] = (0.0, 0.0)
+    coefficients: tuple = (0.0, 0.0)
+    dof_c: int = -1
 
 
 @dataclass(frozen=True)
@@ -57,10 +58,26 @@ class Assembly:
     notes: tuple[str, ...] = field(default=())
 
 
-def _registry():
-    from . import theoretical_damper
+def replace_rear_point(model: ChainModel, mass, inertia) -> ChainModel:
+    """The chain with the last point's mass [lbf·s²/in] and inertia [lbf·in·s²] replaced.
 
-    return {module.NAME: module for module in (theoretical_damper,)}
+    An absorber mounted in place of point 19 sets ``Mass(19)`` and ``II(19)`` before the
+    listing's loop 110 computes ``CD(J) = 2*ZETACS*SQRT(3*EI(J)*Mass(J+1)/L(J)**3)``, so the
+    damper of the last element, CD(18), is recomputed from the new mass (flywheel, elastomer
+    and roller listings alike).
+    """
+    last = model.n_points - 1
+    masses = model.mass.copy()
+    inertias = model.inertia.copy()
+    masses[last] = mass
+    inertias[last] = inertia
+    return recompute_internal_damping(model.with_updates(mass=masses, inertia=inertias), [last - 1])
+
+
+def _registry():
+    from . import elastomer, flywheel, roller, theoretical_damper
+
+    return {module.NAME: module for module in (theoretical_damper, flywheel, elastomer, roller)}
 
 
 ABSORBER_TYPES = _registry()
@@ -79,8 +96,3 @@ def assemble(model: ChainModel, design: dict, switches: dict, rpm: float) -> Ass
     module = absorber_type(design["type"])
     params = {name: design[name] for name in module.PARAMETERS if name in design}
     return module.assemble(model, params, switches, rpm)
-
-
-def as_dtype_tuple(values, dtype) -> np.ndarray:
-    """An array of ``values`` in the working dtype (helper for assemblies)."""
-    return np.asarray(values, dtype=dtype)
