@@ -54,3 +54,18 @@ def test_bad_config_stops_before_any_job(tmp_path, changes, fragment):
     assert done.returncode != 0
     assert fragment in done.stderr + done.stdout
     assert not (tmp_path / "results").exists()
+
+
+def test_a_new_design_is_a_config_entry(tmp_path):
+    """A design of an existing type, defined only in a temporary designs file, runs end to end."""
+    designs = yaml.safe_load((REPO_ROOT / "config" / "designs.yaml").read_text())
+    designs["flywheel_light"] = {"type": "flywheel", "title": "Light flywheel", "ODF": 7.0, "IDF": 0.0, "Lf": 1.0}
+    designs_file = tmp_path / "designs.yaml"
+    designs_file.write_text(yaml.safe_dump(designs))
+    config = small_config(tmp_path, designs=["flywheel_light"], designs_file=str(designs_file))
+    done = snakemake(tmp_path, "-j2", "--configfile", str(config))
+    assert done.returncode == 0, done.stderr
+    for fidelity in ("thesis", "corrected"):
+        with xr.open_dataset(tmp_path / "results" / "runs" / fidelity / "flywheel_light" / "6000.nc") as ds:
+            assert ds.attrs["design_type"] == "flywheel"
+            assert ds.attrs["design_ODF"] == 7.0
