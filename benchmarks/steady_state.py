@@ -1,0 +1,54 @@
+"""Dense speed sweep: frequency-domain steady state against the RK4 solver, side by side.
+
+    python benchmarks/steady_state.py [--design free_end] [--step 10] [--rk4-rpm 3000 5000]
+
+Runs the frequency-domain sweep 1500–6000 rev/min every --step rev/min
+(:func:`thesis_repro.steady_state.sweep`, compilation and the one-off force series excluded),
+then one corrected-fidelity RK4 case at each --rk4-rpm speed. RK4 time scales with the number
+of steps, 150 revolutions / (rpm/60) / dt, so the RK4 time of the whole sweep is estimated as
+(measured µs per step) × (total steps of all its speeds). Prints both times and their ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from thesis_repro.config import case_config, load_config
+from thesis_repro.simulate import run_end_time, simulate
+from thesis_repro.steady_state import steady_state, sweep
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--design", default="free_end")
+    parser.add_argument("--step", type=float, default=10.0, help="rev/min between sweep speeds")
+    parser.add_argument("--rk4-rpm", type=float, nargs="+", default=[3000.0, 5000.0])
+    args = parser.parse_args()
+    config = load_config()
+    rpms = np.arange(1500.0, 6000.0 + args.step / 2, args.step)
+
+    steady_state(case_config(config, args.design, 3000.0, "corrected"))  # force series, numba, caches
+    start = time.perf_counter()
+    sweep(config, args.design, rpms)
+    sweep_s = time.perf_counter() - start
+    print(f"frequency_domain_sweep_s {sweep_s:.2f}   ({rpms.size} speeds, {args.design})")
+
+    per_step = []
+    for rpm in args.rk4_rpm:
+        result = simulate(case_config(config, args.design, rpm, "corrected"))
+        per_step.append(result.wall_time_s / result.n_steps)
+        print(f"rk4_case_s rpm={rpm:g} {result.wall_time_s:.2f}   ({result.n_steps} steps, "
+              f"{1e6 * per_step[-1]:.3f} us/step)")
+    solver = case_config(config, args.design, 3000.0, "corrected")["solver"]
+    steps = sum(run_end_time(case_config(config, args.design, float(rpm), "corrected")) / solver["dt"]
+                for rpm in rpms)
+    rk4_s = float(np.mean(per_step)) * steps
+    print(f"rk4_sweep_estimated_s {rk4_s:.1f}   ({steps:.3g} steps at {1e6 * np.mean(per_step):.3f} us/step)")
+    print(f"ratio rk4/frequency_domain {rk4_s / sweep_s:.0f}")
+
+
+if __name__ == "__main__":
+    main()
