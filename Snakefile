@@ -6,9 +6,13 @@ configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/variants.smk"
+include: "workflow/rules/tables.smk"
 
 
 rule all:
     input:
         ALL_RUNS,
+        ALL_TABLES,
+        DIFF_OUTPUTS,
     default_target: True

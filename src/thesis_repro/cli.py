@@ -2,7 +2,8 @@
 
 ``thesis-repro simulate DESIGN --rpm N [--fidelity F] [--set KEY=VALUE ...] -o OUT.nc``
 runs one case; ``thesis-repro designs`` lists the configured designs with their
-parameters and units. Every command has ``--help``.
+parameters and units; ``thesis-repro stats`` and ``thesis-repro diff`` are defined in
+:mod:`thesis_repro.diff`. Every command has ``--help``.
 """
 
 from __future__ import annotations
@@ -79,17 +80,26 @@ def build_parser() -> argparse.ArgumentParser:
                                   description="List the designs of the designs file with parameters and units.")
     _add_config_argument(designs)
     designs.set_defaults(handler=command_designs)
+
+    from .diff import add_commands
+
+    add_commands(commands, _add_config_argument)
+    from .tracking import add_commands as add_tracking_commands
+
+    add_tracking_commands(commands, _add_config_argument)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``thesis-repro`` console script."""
     args = build_parser().parse_args(argv)
+    from .published import PublishedTableError
     from .simulate import DivergenceError
+    from .tracking import TrackingError
 
     try:
         return args.handler(args)
-    except ConfigError as error:
+    except (ConfigError, PublishedTableError, TrackingError) as error:
         print(f"thesis-repro: error: {error}", file=sys.stderr)
         return EXIT_CONFIG
     except DivergenceError as error:

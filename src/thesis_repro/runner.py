@@ -9,6 +9,7 @@ from pathlib import Path
 from .config import ConfigError, apply_overrides, case_config, load_config, load_workflow_config
 from .io import result_dataset, write_atomic
 from .simulate import DivergenceError, simulate, window_steps
+from .tracking import TrackingError, check_analysis_settings, environment_store, track, workflow_store
 
 
 def rpm_label(rpm: float) -> str:
@@ -22,15 +23,20 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
     for rpm in speeds:
         case = apply_overrides(case_config(config, design, rpm, fidelity), overrides)
         window_steps(case)  # raises ValueError when the window cannot fit
+        check_analysis_settings(case, config)  # FFT length a power of two, band below Nyquist
         cases.append(case)
     return cases
 
 
-def run_cases(cases: list[dict], outputs: list[Path | str], log=None) -> list[Path]:
+def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None) -> list[Path]:
     """Simulate each case and write it atomically to the matching output path.
 
-    Prints one progress line per case to ``log`` (default: standard error). A diverged case raises
-    :class:`~thesis_repro.simulate.DivergenceError` and writes nothing for that case.
+    Prints one progress line per case to ``log`` (default: the current ``sys.stderr``). A
+    diverged case raises :class:`~thesis_repro.simulate.DivergenceError` and writes nothing
+    for that case. Each case is recorded in the tracking ``store``
+    (:class:`thesis_repro.tracking.Store`; default: the one named by
+    ``$THESIS_REPRO_TRACKING_DB``, none when it is unset) with its status, timings, output
+    hash and band statistics.
     """
     if len(cases) != len(outputs):
         raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
@@ -40,8 +46,12 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None) -> list[Pa
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
         print(f"{label}: simulating ...", file=log, flush=True)
         start = time.perf_counter()
-        result = simulate(case)
-        write_atomic(result_dataset(result, case), output)
+        with track(store if store is not None else environment_store(), case, output) as run:
+            result = simulate(case)
+            dataset = result_dataset(result, case)
+            run.measured(result, dataset)
+            write_atomic(dataset, output)
+            run.written(output)
         print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step, "
               f"{time.perf_counter() - start:.1f} s -> {output}"
               + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
@@ -61,8 +71,8 @@ def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, outputs,
         try:
             config = load_workflow_config(snakemake_config)
             cases = prepare_cases(config, design, fidelity, speeds)
-            run_cases(cases, outputs, log=log)
-        except (ConfigError, DivergenceError, ValueError) as error:
+            run_cases(cases, outputs, log=log, store=workflow_store(config))
+        except (ConfigError, DivergenceError, ValueError, TrackingError) as error:
             message = f"thesis-repro: {type(error).__name__}: {error}"
             print(message, file=log)
             print(message, file=sys.stderr)

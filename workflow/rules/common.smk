@@ -2,10 +2,12 @@
 import sys
 
 from thesis_repro.config import ConfigError, load_workflow_config
-from thesis_repro.runner import rpm_label
+from thesis_repro.runs import run_file
+from thesis_repro import tracking
 
 try:
     SETTINGS = load_workflow_config(config)
+    tracking.check_workflow(SETTINGS)  # every case's window and analysis settings, before any job
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 
@@ -17,7 +19,7 @@ SPEED_CHUNKS = [SETTINGS["speeds_rpm"][i:i + CASES_PER_JOB]
 
 def run_path(fidelity, design, rpm):
     """results/runs/{fidelity}/{design}/{rpm}.nc"""
-    return f"{RESULTS}/runs/{fidelity}/{design}/{rpm_label(rpm)}.nc"
+    return f"{RESULTS}/{run_file(fidelity, design, rpm)}"
 
 
 ALL_RUNS = [run_path(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTINGS["designs"]
@@ -26,3 +28,15 @@ ALL_RUNS = [run_path(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTING
 wildcard_constraints:
     fidelity="|".join(SETTINGS["fidelities"]),
     design="|".join(SETTINGS["designs"]),
+
+
+# Every invocation (not dry runs) is recorded in the tracking store, {results_dir}/tracking.sqlite;
+# the jobs record their cases in it (thesis_repro.tracking).
+onstart:
+    tracking.workflow_started(SETTINGS, log)
+
+onsuccess:
+    tracking.workflow_finished("ok", log)
+
+onerror:
+    tracking.workflow_finished("failed", log)

@@ -1,0 +1,53 @@
+# Per-case statistics gathered into one table per fidelity and design (thesis_repro.tables):
+# results/tables/{fidelity}/{design}.csv, .peaks.csv and .nc; and the diff against the
+# published tables (thesis_repro.diff): results/diff.md and results/diff.json.
+# One job per fidelity computes the statistics of all its cases.
+from thesis_repro.published import default_directory as published_directory
+from thesis_repro.tables import design_table_paths
+
+TABLE_FILES = {
+    fidelity: {design: [run_file(fidelity, design, rpm) for rpm in SETTINGS["speeds_rpm"]]
+               + RUN_PLAN.variant_files(fidelity, design) for design in SETTINGS["designs"]}
+    for fidelity in SETTINGS["fidelities"]
+}
+
+
+def table_outputs(fidelity):
+    """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
+    return [str(p) for design in SETTINGS["designs"]
+            for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
+
+
+ALL_TABLES = [path for fidelity in SETTINGS["fidelities"] for path in table_outputs(fidelity)]
+DIFF_OUTPUTS = [f"{RESULTS}/diff.md", f"{RESULTS}/diff.json"]
+
+
+rule design_tables:
+    input:
+        lambda wildcards: [f"{RESULTS}/{file}" for files in TABLE_FILES[wildcards.fidelity].values()
+                           for file in files],
+    output:
+        table_outputs("{fidelity}"),
+    params:
+        results=RESULTS,
+        files=lambda wildcards: TABLE_FILES[wildcards.fidelity],
+    log:
+        f"{RESULTS}/logs/tables/{{fidelity}}.log",
+    script:
+        "../scripts/design_tables.py"
+
+
+rule diff:
+    input:
+        table_outputs(RUN_PLAN.fidelity),
+        runs=RUN_PLAN.source,
+        published=sorted(str(p) for p in published_directory().glob("table*.csv")),
+    output:
+        markdown=DIFF_OUTPUTS[0],
+        json=DIFF_OUTPUTS[1],
+    params:
+        results=RESULTS,
+    log:
+        f"{RESULTS}/logs/diff.log",
+    script:
+        "../scripts/diff.py"
