@@ -101,7 +101,7 @@ def test_results_equal_to_the_tables_pass(project_config, plan, table3, tmp_path
     summary = {row["block"]: row for row in diff.summary()}
     assert summary["all"]["as_run_max"] == 0.0
     assert summary["free_end"]["as_run_n"] == 36                 # 6000 RPM is blank
-    assert summary["ideal_10"]["unreproducible"] == 12           # 1500-2500 RPM
+    assert summary["ideal_10"]["unreproducible"] == 16           # 1500-2500 and 3500 RPM
     assert summary["free_end"]["as_printed_mean"] == pytest.approx(0.1)
 
 

@@ -60,18 +60,26 @@ runs:
     title: Ideal Damper = 10
     as_run:
       design: ideal_10
-      rpm: &ideal_low_speeds
+      rpm:
         1500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
         2000: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
         2500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
-      note: bdamp = 10, T_skip = 0.7 s (3000 RPM and up)
+        # Our finding, not the audit's: the bit-exact port gives 2.178432, 0.139583, 1.670965,
+        # 0.075867 (bdamp 10, T_skip 0.7), up to 0.24 % off; T_skip 0.75-0.9, bdamp 1 or 100 and
+        # the none/velocity translational terms are 0.3-16 % off, and the printed max 10th lies
+        # outside the range of every bdamp from 1 to 100.
+        3500: {unreproducible: "not reproduced: bdamp 10 at T_skip 0.7 is up to 0.24 % off and no bdamp (1-100), window (0.7-0.9 s) or damper-term variant tried matches; the printed max 10th exceeds the values of both bdamp 1 and 100"}
+      note: bdamp = 10, T_skip = 0.7 s (3000 RPM and up, except 3500)
     as_printed: {design: ideal_10, note: "bdamp = 10, T_skip = 0.7 s"}
 
   ideal_100:
     title: Ideal Damper = 100
     as_run:
       design: ideal_100
-      rpm: *ideal_low_speeds
+      rpm:
+        1500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
+        2000: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
+        2500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
       note: bdamp = 100, T_skip = 0.7 s (3000 RPM and up)
     as_printed: {design: ideal_100, note: "bdamp = 100, T_skip = 0.7 s"}
 
