@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import re
 
 import pytest
@@ -78,18 +80,41 @@ def test_other_failures_are_tracked_as_failed(tmp_path, make_case, monkeypatch):
 
 @pytest.mark.slow
 @pytest.mark.skipif(wf.SNAKEMAKE is None, reason="snakemake not installed")
-def test_diverging_workflow_job_fails_and_is_tracked(tmp_path):
+def test_diverging_cases_are_recorded_and_the_workflow_goes_on(tmp_path):
+    """A diverged case is a result (the printed elastomer program diverges): it gets a run
+    record with the step and time, no NetCDF, a 'diverged' row in the store, and the
+    workflow still finishes."""
     wf.small_config(tmp_path, solver_changes={"amplitude_limit": 1e-3})
     done = wf.run(tmp_path, "-j2")
-    assert done.returncode != 0
+    assert done.returncode == 0, done.stderr[-3000:]
     assert not list(tmp_path.rglob("*.nc"))
+    for record_file in wf.RECORDS:
+        record = json.loads((tmp_path / record_file).read_text())
+        assert record["status"] == "diverged" and record["step"] > 0
+        assert STEP_AND_TIME.search(record["error"]), record
     for fidelity in wf.FIDELITIES:
         log = (tmp_path / "results" / "logs" / "simulate" / fidelity / wf.DESIGN / "chunk0.log").read_text()
-        assert "DivergenceError" in log and STEP_AND_TIME.search(log), log
+        assert "DIVERGED" in log and STEP_AND_TIME.search(log), log
         assert "Traceback" not in log
     store = Store(tmp_path / "results" / "tracking.sqlite")
     runs = store.runs()
-    assert sorted(run["fidelity"] for run in runs) == sorted(wf.FIDELITIES)  # the first case of each job
+    assert len(runs) == len(wf.RECORDS)
     assert all(run["status"] == "diverged" and run["diverged_step"] > 0 for run in runs)
     [invocation] = store.invocations()
-    assert invocation["status"] == "failed" and invocation["error"].count(") diverged: DivergenceError") == 2
+    assert invocation["status"] == "ok"
+
+
+def test_a_diverged_case_gives_a_table_row_without_statistics(tmp_path, make_case):
+    import math
+
+    from thesis_repro.io import record_path, write_run_record
+    from thesis_repro.tables import run_statistics
+
+    case = make_case("elastomer_1", 3000, "thesis")
+    netcdf = tmp_path / "runs" / "thesis" / "elastomer_1" / "3000.nc"
+    write_run_record(record_path(netcdf), case, "diverged", error="diverged at step 4", step=4, time_s=4e-6,
+                     t_skip=0.7)
+    row = run_statistics(netcdf, file="runs/thesis/elastomer_1/3000.nc")
+    assert row.status == "diverged" and row.design == "elastomer_1" and row.rpm == 3000
+    assert all(math.isnan(v) for v in row.statistics.values())
+    assert row.peaks == ()

@@ -26,6 +26,8 @@ DESIGN = "ideal_10"
 SPEEDS = (6000, 5500, 5000)
 FIDELITIES = ("thesis", "corrected")
 TARGETS = tuple(f"results/runs/{fidelity}/{DESIGN}/{rpm}.nc" for fidelity in FIDELITIES for rpm in SPEEDS)
+#: What the rules produce and snakemake is asked for: the run records beside the case files.
+RECORDS = tuple(target.replace(".nc", ".json") for target in TARGETS)
 
 #: Give up on a workflow that has not finished after this long (a hang, not a timing check).
 TIMEOUT_S = 900
@@ -51,7 +53,7 @@ def small_config(directory: Path, solver_changes: dict | None = None, **changes)
     return path
 
 
-def command(workdir: Path, *args: str, targets=TARGETS) -> list[str]:
+def command(workdir: Path, *args: str, targets=RECORDS) -> list[str]:
     """The snakemake command line for ``workdir`` with its small configuration."""
     return [SNAKEMAKE, "-s", str(REPO_ROOT / "Snakefile"), "--directory", str(workdir), *args, *targets,
             "--configfile", str(workdir / "small.yaml")]
@@ -65,7 +67,7 @@ def environment() -> dict:
     return env
 
 
-def run(workdir: Path, *args: str, targets=TARGETS) -> subprocess.CompletedProcess:
+def run(workdir: Path, *args: str, targets=RECORDS) -> subprocess.CompletedProcess:
     """Run snakemake to completion in ``workdir``."""
     return subprocess.run(command(workdir, *args, targets=targets), capture_output=True, text=True,
                           timeout=TIMEOUT_S, env=environment())

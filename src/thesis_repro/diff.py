@@ -471,7 +471,7 @@ def compute_diff(config: dict, results_dir: Path | str, runs_file: Path | str = 
 
 def write_diff_reports(diff: Diff, markdown_path: Path | str, json_path: Path | str) -> None:
     """Write the diff as Markdown and JSON (atomically), e.g. ``results/diff.md`` and ``results/diff.json``."""
-    from .tables import write_text_atomic
+    from .io import write_text_atomic
 
     write_text_atomic(diff.to_markdown(), markdown_path)
     write_text_atomic(diff.to_json(), json_path)

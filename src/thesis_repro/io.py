@@ -13,6 +13,11 @@ Layout of ``results/runs/{fidelity}/{design}/{rpm}.nc``:
   versions, host, wall time and µs per RK4 step.
 
 Files are written atomically (temporary file in the same folder, then rename).
+
+Beside each case file the workflow keeps a *run record* ``{rpm}.json`` (:func:`write_run_record`):
+the case's status (``ok``, ``window_incomplete`` or ``diverged``), its config hash, and for a
+diverged case the error, step and time. A diverged case has a record but no NetCDF file:
+the printed elastomer program diverges, and that is a result the tables and the report show.
 """
 
 from __future__ import annotations
@@ -93,6 +98,46 @@ def result_dataset(result: SimulationResult, case: dict) -> xr.Dataset:
     attrs.update({f"version_{k}": v for k, v in package_versions().items()})
     attrs.update({f"host_{k}": _attr(v) for k, v in host().items()})
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
+
+
+def write_text_atomic(text: str, path: Path | str) -> Path:
+    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        temporary.write_text(text)
+        os.replace(temporary, path)
+    finally:
+        if temporary.exists():
+            temporary.unlink()
+    return path
+
+
+def record_path(netcdf_path: Path | str) -> Path:
+    """The run record beside a case file: ``…/{rpm}.nc`` → ``…/{rpm}.json``."""
+    return Path(netcdf_path).with_suffix(".json")
+
+
+def netcdf_path(record: Path | str) -> Path:
+    """The case file a run record describes: ``…/{rpm}.json`` → ``…/{rpm}.nc``."""
+    return Path(record).with_suffix(".nc")
+
+
+def write_run_record(path: Path | str, case: dict, status: str, **details) -> Path:
+    """Write the run record of a case (JSON, atomically).
+
+    ``status`` is ``ok``, ``window_incomplete`` or ``diverged``; ``details`` are added as
+    they are (e.g. ``netcdf``, ``n_steps``, ``us_per_step``, ``error``, ``step``, ``time_s``).
+    """
+    record = {"design": case["design"], "rpm": case["rpm"], "fidelity": case["fidelity"], "status": status,
+              "config_hash": config_hash(case), **details}
+    return write_text_atomic(json.dumps(record, indent=1, sort_keys=True) + "\n", path)
+
+
+def read_run_record(path: Path | str) -> dict:
+    """The run record at ``path`` (see :func:`write_run_record`)."""
+    return json.loads(Path(path).read_text())
 
 
 def write_atomic(dataset: xr.Dataset, path: Path | str) -> Path:

@@ -510,9 +510,11 @@ def run_variant_job(snakemake_config: dict, paths: list[str], outputs: list[str]
     """One Snakemake job of variant cases: resolve the plan, then simulate ``paths`` one by one.
 
     ``paths`` are variant files of the plan (relative to the results directory) and
-    ``outputs`` the files to write, in the same order; errors as in :func:`guarded_job`.
+    ``outputs`` the run records to write (``{rpm}.json``, NetCDF files beside them), in the
+    same order; errors as in :func:`guarded_job`.
     """
     from .config import load_workflow_config
+    from .io import netcdf_path
     from .runner import run_cases
 
     def work(log):
@@ -520,6 +522,6 @@ def run_variant_job(snakemake_config: dict, paths: list[str], outputs: list[str]
         unknown = [p for p in paths if p not in plan.variants]
         if unknown:
             raise ConfigError(f"not variant files of {plan.source}: {', '.join(unknown)}")
-        run_cases([plan.variants[p] for p in paths], outputs, log=log)
+        run_cases([plan.variants[p] for p in paths], [netcdf_path(r) for r in outputs], log=log, records=True)
 
     guarded_job(log_path, work)

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .io import read_run_record, record_path, write_text_atomic
 from .spectral import THESIS_POINTS, band_peaks, case_statistics
 
 __all__ = [
@@ -99,12 +100,22 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
 
     ``path`` is a NetCDF file written by :mod:`thesis_repro.io`; ``file`` is the name to
     record (default: ``path``). A run whose window did not fill (``status`` attribute
-    ``window_incomplete``) gets NaN statistics and no peaks. Raises
+    ``window_incomplete``) gets NaN statistics and no peaks, and so does a diverged case
+    (no NetCDF file, only its run record, status ``diverged``). Raises
     :class:`StatisticsError` if the file is missing or is not a case result.
     """
     import xarray as xr
 
     path = Path(path)
+    if not path.is_file() and record_path(path).is_file():
+        record = read_run_record(record_path(path))
+        if record.get("status") == "diverged":  # a diverged case has a record and no NetCDF
+            return RunStatistics(
+                file=str(file if file is not None else path), design=str(record["design"]),
+                variant=_variant_of(str(file if file is not None else path)), rpm=float(record["rpm"]),
+                fidelity=str(record["fidelity"]), status="diverged", t_skip=float(record.get("t_skip", math.nan)),
+                config_hash=str(record["config_hash"]), statistics=dict.fromkeys(STATISTIC_FIELDS, math.nan),
+                peaks=())
     if not path.is_file():
         raise StatisticsError(f"{path}: no such file")
     try:
@@ -135,20 +146,6 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
             t_skip=float(dataset.attrs.get("solver_t_skip", math.nan)),
             config_hash=str(dataset.attrs["config_hash"]),
             statistics={k: float(statistics[k]) for k in STATISTIC_FIELDS}, peaks=tuple(peaks))
-
-
-def write_text_atomic(text: str, path: Path | str) -> Path:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        temporary.write_text(text)
-        os.replace(temporary, path)
-    finally:
-        if temporary.exists():
-            temporary.unlink()
-    return path
 
 
 def _csv_text(fields: tuple[str, ...], rows: list[dict]) -> str:

@@ -2,6 +2,7 @@
 import sys
 
 from thesis_repro.config import ConfigError, load_workflow_config
+from thesis_repro.io import record_path
 from thesis_repro.runs import run_file
 from thesis_repro import tracking
 
@@ -17,12 +18,13 @@ SPEED_CHUNKS = [SETTINGS["speeds_rpm"][i:i + CASES_PER_JOB]
                 for i in range(0, len(SETTINGS["speeds_rpm"]), CASES_PER_JOB)]
 
 
-def run_path(fidelity, design, rpm):
-    """results/runs/{fidelity}/{design}/{rpm}.nc"""
-    return f"{RESULTS}/{run_file(fidelity, design, rpm)}"
+def run_record(fidelity, design, rpm):
+    """results/runs/{fidelity}/{design}/{rpm}.json: the run record of a case, which the rules
+    track (the case file {rpm}.nc is written beside it, except for a diverged case)."""
+    return str(record_path(f"{RESULTS}/{run_file(fidelity, design, rpm)}"))
 
 
-ALL_RUNS = [run_path(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTINGS["designs"]
+ALL_RUNS = [run_record(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTINGS["designs"]
             for rpm in SETTINGS["speeds_rpm"]]
 
 wildcard_constraints:

@@ -24,7 +24,7 @@ DIFF_OUTPUTS = [f"{RESULTS}/diff.md", f"{RESULTS}/diff.json"]
 
 rule design_tables:
     input:
-        lambda wildcards: [f"{RESULTS}/{file}" for files in TABLE_FILES[wildcards.fidelity].values()
+        lambda wildcards: [str(record_path(f"{RESULTS}/{file}")) for files in TABLE_FILES[wildcards.fidelity].values()
                            for file in files],
     output:
         table_outputs("{fidelity}"),

@@ -1,7 +1,7 @@
 # Extra runs of the published tables' run configurations (config/published/runs.yaml,
 # thesis_repro.runs): every spec that is not a plain workflow run is a variant, simulated
-# to results/runs/{fidelity}/{design}/{variant}/{rpm}.nc; identical configurations share
-# one file. One job simulates up to cases_per_job speeds of one design and variant.
+# to results/runs/{fidelity}/{design}/{variant}/{rpm}.nc (with its run record {rpm}.json,
+# the rule's output); identical configurations share one file. One job simulates up to cases_per_job speeds of one design and variant.
 from thesis_repro.config import config_hash
 from thesis_repro.runs import build_plan
 
@@ -16,7 +16,7 @@ for variant_index, variant_job in enumerate(RUN_PLAN.variant_jobs(CASES_PER_JOB)
         name:
             f"simulate_variant_{variant_index}"
         output:
-            [f"{RESULTS}/{path}" for path in variant_job.paths],
+            [str(record_path(f"{RESULTS}/{path}")) for path in variant_job.paths],
         params:
             paths=list(variant_job.paths),
             config_hashes=[config_hash(case) for case in variant_job.cases],  # re-run when a spec changes
