@@ -327,8 +327,25 @@ def test_free_end_peaks_of_tables_6_and_10_agree(cells):
 
 # --------------------------------------------------------------------------- notes
 
+#: Suspected typos this project's bit-exact reproduction found beyond the audit's:
+#: (table, design, rpm, point, statistic) -> (printed value, value the reproduction gives).
+PROJECT_TYPOS = {
+    (4, "flywheel_1", 1500, 19, "sum"): ("1.693596", "1.689023"),
+    (7, "roller_1", 3000, 10, "sum"): ("2.13182", "2.137151"),
+    (8, "roller_4", 3500, 19, "max"): ("0.085398", "0.085726"),
+    (10, "roller_9", 4500, 10, "peak"): ("0.013673", "0.014668"),
+    (10, "roller_9", 4500, 10, "peak_increase"): ("0.000000", "0.000994"),
+    (6, "free_end", 4500, 19, "peak"): ("0.007781", "0.007782"),
+}
+
+
 def test_suspected_typos_are_flagged_everywhere_and_only_there(cells):
     flagged = {(c.table, c.design, c.rpm, c.point, c.statistic) for c in cells if "suspected typo" in c.note}
+    ours = {(c.table, c.design, c.rpm, c.point, c.statistic): c for c in cells if "this project's" in c.note}
+    assert set(ours) == set(PROJECT_TYPOS)
+    for key, (printed, reproduced) in PROJECT_TYPOS.items():
+        assert ours[key].value_text == printed and f"reproduction gives {reproduced}" in ours[key].note
+    flagged -= set(ours)
     expected = set()
     for c in cells:
         key = (c.design, c.rpm, c.point, c.statistic)

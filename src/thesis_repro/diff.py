@@ -20,7 +20,11 @@ Cells whose transcription note flags them are reported apart and left out of the
 ``typo`` (a suspected typing error), ``inconsistent`` (two printed copies of the value
 disagree, so one of them is wrong) and ``reduced_precision`` (printed to fewer digits; such a
 cell agrees if it is within one unit of its last printed digit). A published 0 agrees the
-same way. The exit code of the command is :data:`EXIT_OUTSIDE` if an as-run cell fails that
+same way. Every cell also agrees when it is within half a unit of its last printed digit (a
+printed number carries no more than its digits: it matters for small numbers such as the
+increases of Tables 6 and 10, printed to 1e-6). A peak increase is the difference of two
+peaks, so its tolerance is relative to the size of the two peaks, tolerance × (|peak| +
+|baseline peak|), not to their small difference. The exit code of the command is :data:`EXIT_OUTSIDE` if an as-run cell fails that
 is not ``typo`` or ``inconsistent``, else :data:`EXIT_NOT_COMPUTED` if an as-run cell that
 should have been computed was not, else 0; the as-printed errors never change it.
 """
@@ -190,10 +194,12 @@ def _compare(plan: RunPlan, results: _Results, cell: PublishedCell, kind: str, f
         return Comparison("no_run_config", reason=f"{plan.source} names no run for table {cell.table}, "
                                                   f"block {cell.design}")
     found = _lookup(plan, results, run, kind, cell)
+    scale = None  # what the relative tolerance is relative to (the published value by default)
     if cell.statistic == "peak_increase" and found.status == "ok":
         base = _lookup(plan, results, table.run_for(table.increase_over, cell.point), kind, cell)
         if base.status != "ok":
             return Comparison(base.status, reason=f"baseline {table.increase_over}: {base.reason}", file=base.file)
+        scale = abs(found.value) + abs(base.value)
         found = Comparison("ok", found.value - base.value, file=found.file, frequency_hz=found.frequency_hz)
     if found.status != "ok":
         return found
@@ -202,7 +208,8 @@ def _compare(plan: RunPlan, results: _Results, cell: PublishedCell, kind: str, f
     if flag == "reduced_precision" or cell.value == 0:
         good = abs_error < printed_unit(cell, flag) or (rel_error is not None and rel_error <= tolerance)
     else:
-        good = rel_error <= tolerance
+        good = abs_error <= tolerance * (abs(cell.value) if scale is None else scale)
+    good = good or abs_error <= 0.5 * printed_unit(cell, None)  # within the printed digits
     return Comparison("ok" if good else "outside", found.value, rel_error, abs_error, file=found.file,
                       frequency_hz=found.frequency_hz)
 

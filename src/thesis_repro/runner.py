@@ -75,19 +75,15 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     return written
 
 
-def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, records, log_path) -> None:
-    """One Snakemake job: validate every case first, then simulate them one by one.
+def guarded_job(log_path: str, work) -> None:
+    """Run ``work(log)`` for a Snakemake job with its log file open.
 
-    ``records`` are the run-record paths of the job's outputs (``{rpm}.json``; the NetCDF
-    files go beside them). Progress goes to ``log_path``. A diverged case is recorded and
-    the job goes on (:func:`run_cases`); a configuration error ends the process with exit
-    status 1 and a one-line message (in the log and on stderr) instead of a traceback.
+    A configuration error, a bad value or a tracking-store problem ends the process with
+    exit status 1 and a one-line message in the log and on stderr instead of a traceback.
     """
     with open(log_path, "w") as log:
         try:
-            config = load_workflow_config(snakemake_config)
-            cases = prepare_cases(config, design, fidelity, speeds)
-            run_cases(cases, [netcdf_path(r) for r in records], log=log, store=workflow_store(config), records=True)
+            work(log)
         except (ConfigError, DivergenceError, ValueError, TrackingError) as error:
             message = f"thesis-repro: {type(error).__name__}: {error}"
             print(message, file=log)
@@ -95,4 +91,20 @@ def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, records,
             raise SystemExit(1) from None
 
 
-__all__ = ["DivergenceError", "load_config", "prepare_cases", "rpm_label", "run_cases", "run_job"]
+def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, records, log_path) -> None:
+    """One Snakemake job: validate every case first, then simulate them one by one.
+
+    ``records`` are the run-record paths of the job's outputs (``{rpm}.json``; the NetCDF
+    files go beside them). Progress goes to ``log_path``. A diverged case is recorded and
+    the job goes on (:func:`run_cases`); other errors end it as :func:`guarded_job` says.
+    """
+
+    def work(log):
+        config = load_workflow_config(snakemake_config)
+        cases = prepare_cases(config, design, fidelity, speeds)
+        run_cases(cases, [netcdf_path(r) for r in records], log=log, store=workflow_store(config), records=True)
+
+    guarded_job(log_path, work)
+
+
+__all__ = ["DivergenceError", "guarded_job", "load_config", "prepare_cases", "rpm_label", "run_cases", "run_job"]

@@ -44,7 +44,6 @@ __all__ = [
     "TablePlan",
     "VariantJob",
     "build_plan",
-    "guarded_job",
     "physics_hash",
     "run_file",
     "run_variant_job",
@@ -485,37 +484,16 @@ def _resolve(config: dict, name: str, kind: str, spec: _Spec, rpm: float, requir
 
 
 
-def guarded_job(log_path: str, work) -> None:
-    """Run ``work(log)`` for a Snakemake job with its log file open.
-
-    A configuration error, a diverged case or a bad value ends the process with exit
-    status 1 and a one-line message in the log and on stderr instead of a traceback, as
-    :func:`thesis_repro.runner.run_job` does.
-    """
-    import sys
-
-    from .simulate import DivergenceError
-
-    with open(log_path, "w") as log:
-        try:
-            work(log)
-        except (ConfigError, DivergenceError, ValueError) as error:
-            message = f"thesis-repro: {type(error).__name__}: {error}"
-            print(message, file=log)
-            print(message, file=sys.stderr)
-            raise SystemExit(1) from None
-
-
 def run_variant_job(snakemake_config: dict, paths: list[str], outputs: list[str], log_path: str) -> None:
     """One Snakemake job of variant cases: resolve the plan, then simulate ``paths`` one by one.
 
     ``paths`` are variant files of the plan (relative to the results directory) and
     ``outputs`` the run records to write (``{rpm}.json``, NetCDF files beside them), in the
-    same order; errors as in :func:`guarded_job`.
+    same order; errors as in :func:`thesis_repro.runner.guarded_job`.
     """
     from .config import load_workflow_config
     from .io import netcdf_path
-    from .runner import run_cases
+    from .runner import guarded_job, run_cases
 
     def work(log):
         plan = build_plan(load_workflow_config(snakemake_config))

@@ -1,7 +1,7 @@
 """Snakemake wrapper: results/diff.md and results/diff.json (thesis_repro.diff)."""
 from thesis_repro.config import load_workflow_config
 from thesis_repro.diff import compute_diff, write_diff_reports
-from thesis_repro.runs import guarded_job
+from thesis_repro.runner import guarded_job
 
 
 def work(log):
