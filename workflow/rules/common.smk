@@ -1,5 +1,10 @@
 # Configuration: loaded and validated (workflow/schemas/) before any job is scheduled.
+import os
 import sys
+
+# Two jobs share the two cores (-j2): one BLAS thread per job, or small matrix products
+# (the modal and steady-state analyses) slow down 10-20x from oversubscription.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from thesis_repro.config import ConfigError, load_workflow_config
 from thesis_repro.io import record_path
