@@ -118,3 +118,16 @@ def test_a_diverged_case_gives_a_table_row_without_statistics(tmp_path, make_cas
     assert row.status == "diverged" and row.design == "elastomer_1" and row.rpm == 3000
     assert all(math.isnan(v) for v in row.statistics.values())
     assert row.peaks == ()
+
+
+def test_the_diff_shows_our_divergence_beside_an_unreproducible_block(tmp_path, make_case):
+    from thesis_repro.diff import _Results
+    from thesis_repro.io import record_path, write_run_record
+    from thesis_repro.runs import run_file
+
+    case = make_case("elastomer_2", 2500, "thesis")
+    write_run_record(record_path(tmp_path / run_file("thesis", "elastomer_2", 2500)), case, "diverged",
+                     error="the state diverged at step 5 (t = 0.000005 s)", step=5, time_s=5e-6, t_skip=0.7)
+    results = _Results(tmp_path, "thesis")
+    assert "at step 5" in results.divergence("elastomer_2", 2500)
+    assert results.divergence("elastomer_2", 3000) is None

@@ -42,7 +42,8 @@ from pathlib import Path
 
 from .config import REPO_ROOT, ConfigError, load_config
 from .published import PublishedCell, PublishedTableError, load_published, printed_decimals
-from .runs import KINDS, RUNS_FILE, STATISTICS_TABLES, RunPlan, build_plan
+from .io import read_run_record, record_path
+from .runs import KINDS, RUNS_FILE, STATISTICS_TABLES, RunPlan, build_plan, run_file
 from .spectral import frequency_resolution_hz
 from .tables import StatisticsError, design_table_paths, read_peaks, read_rows
 
@@ -139,6 +140,8 @@ class _Results:
     """The computed design tables of one fidelity, loaded on first use."""
 
     def __init__(self, results_dir: Path, fidelity: str):
+        self.results_dir = results_dir
+        self.fidelity = fidelity
         self.directory = results_dir / "tables" / fidelity
         self._rows: dict[str, dict[str, dict] | None] = {}
         self._peaks: dict[str, dict] = {}
@@ -153,6 +156,15 @@ class _Results:
     def peaks(self, design: str, file: str, point: int) -> list[tuple[float, float]]:
         self.rows(design)
         return self._peaks[design].get((file, point), [])
+
+    def divergence(self, design: str, rpm: float) -> str | None:
+        """The error of the plain run of ``design`` at ``rpm`` if its run record says it
+        diverged (the evidence beside an unreproducible block), else ``None``."""
+        record = record_path(self.results_dir / run_file(self.fidelity, design, rpm))
+        if not record.is_file():
+            return None
+        content = read_run_record(record)
+        return content.get("error") if content.get("status") == "diverged" else None
 
 
 def _lookup(plan: RunPlan, results: _Results, run: str, kind: str, cell: PublishedCell) -> Comparison:
@@ -194,6 +206,10 @@ def _compare(plan: RunPlan, results: _Results, cell: PublishedCell, kind: str, f
         return Comparison("no_run_config", reason=f"{plan.source} names no run for table {cell.table}, "
                                                   f"block {cell.design}")
     found = _lookup(plan, results, run, kind, cell)
+    if found.status == "unreproducible":
+        evidence = results.divergence(cell.design, cell.rpm)
+        if evidence:
+            return Comparison("unreproducible", reason=f"{found.reason}; this project's run: {evidence}")
     scale = None  # what the relative tolerance is relative to (the published value by default)
     if cell.statistic == "peak_increase" and found.status == "ok":
         base = _lookup(plan, results, table.run_for(table.increase_over, cell.point), kind, cell)
