@@ -40,7 +40,9 @@ def rejected(config_dir, *fragments):
 
 
 def test_repository_config_is_valid(project_config):
-    assert project_config["designs"] == ["free_end", "ideal_1", "ideal_10", "ideal_100"]
+    assert project_config["designs"][:4] == ["free_end", "ideal_1", "ideal_10", "ideal_100"]
+    assert set(project_config["designs"]) == set(project_config["design_table"])  # every thesis design runs
+    assert len(project_config["designs"]) == 17
     assert set(project_config["fidelities"]) == {"thesis", "corrected"}
 
 
