@@ -16,6 +16,7 @@ import pytest
 import xarray as xr
 
 from thesis_repro import tracking
+from thesis_repro.config import config_hash
 from thesis_repro.cli import EXIT_CONFIG, main
 from thesis_repro.spectral import case_statistics
 from thesis_repro.tracking import DB_ENV, INVOCATION_ENV, Store, compare_runs, data_sha256, feeding_runs, file_sha256
@@ -72,7 +73,7 @@ def test_a_run_records_every_field(tmp_path, make_case):
     assert run["id"] == run_id and run["status"] == "ok" and run["window_status"] == "ok"
     assert (run["design"], run["fidelity"], run["rpm"]) == ("ideal_10", "thesis", 6000.0)
     assert run["parameters"] == json.loads(json.dumps(case))
-    assert run["config_hash"] == tracking.config_hash(case)
+    assert run["config_hash"] == config_hash(case)
     assert len(run["git_commit"]) >= 7 and isinstance(run["git_dirty"], bool)
     assert run["package_versions"]["numpy"] and run["package_versions"]["python"]
     assert run["host"]["hostname"] == run["hostname"] and run["pid"] > 0
@@ -89,10 +90,10 @@ def test_store_is_wal_with_a_busy_timeout(tmp_path, make_case):
     record(Store(path), make_case(), tmp_path / "x.nc")
     with sqlite3.connect(path) as connection:
         assert connection.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
-        assert connection.execute("PRAGMA user_version").fetchone()[0] == tracking.SCHEMA_VERSION
+        assert connection.execute("PRAGMA user_version").fetchone()[0] == tracking.store.SCHEMA_VERSION
     connection = Store(path)._connect(create=False)
     try:
-        assert connection.execute("PRAGMA busy_timeout").fetchone()[0] == int(tracking.BUSY_TIMEOUT_S * 1000)
+        assert connection.execute("PRAGMA busy_timeout").fetchone()[0] == int(tracking.store.BUSY_TIMEOUT_S * 1000)
     finally:
         connection.close()
 
@@ -152,7 +153,7 @@ def test_reading_a_missing_or_foreign_store_is_a_clear_error(tmp_path):
 
 def _writer(path: str, worker: int, cases: int, start) -> None:
     """One concurrent writer: an invocation and ``cases`` runs, each started, then finished."""
-    from thesis_repro.config import case_config, load_config
+    from thesis_repro.config import config_hash, case_config, load_config
 
     config = load_config()
     store = Store(path)
@@ -330,7 +331,7 @@ def test_compare_shows_only_what_differs(populated, capsys):
 
 def test_compare_of_identical_runs_says_so(populated, make_case, tmp_path):
     again = record(populated, make_case("ideal_10", 6000, "thesis"), tmp_path / "again.nc")
-    text = tracking.compare_text(compare_runs(populated.run(1), populated.run(again)))
+    text = tracking.commands.compare_text(compare_runs(populated.run(1), populated.run(again)))
     assert "no parameter, switch or metric differs" in text and "same effective configuration" in text
 
 
