@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import copy
 import gzip
+import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
-from thesis_repro.config import case_config, load_config
+from thesis_repro.config import REPO_ROOT, ConfigError, case_config, load_config, validate_design
 
 DATA = Path(__file__).parent / "data"
 
@@ -39,3 +41,25 @@ def read_reference(name: str) -> tuple[np.ndarray, np.ndarray]:
     with gzip.open(DATA / name, "rt") as handle:
         lines = [line.split() for line in handle if line.strip()]
     return np.array(lines[0], dtype=np.float64), np.array(lines[1:], dtype=np.float64)
+
+
+@pytest.fixture
+def config_dir(tmp_path):
+    """A writable copy of config/ (without published/) whose config.yaml names the copies."""
+    target = tmp_path / "config"
+    shutil.copytree(REPO_ROOT / "config", target, ignore=shutil.ignore_patterns("published"))
+    main = yaml.safe_load((target / "config.yaml").read_text())
+    for key in ("model_file", "fidelities_file", "designs_file"):
+        main[key] = str(target / Path(main[key]).name)
+    (target / "config.yaml").write_text(yaml.safe_dump(main))
+    return target
+
+
+def assert_design_rejected(config: dict, name: str, change: dict, fragments) -> None:
+    """Changing design ``name`` by ``change`` is rejected with every fragment in the message."""
+    design = {**copy.deepcopy(config["design_table"][name]), **change}
+    with pytest.raises(ConfigError) as info:
+        validate_design(name, design, "designs.yaml")
+    message = str(info.value)
+    for fragment in [f"design {name!r}", *fragments]:
+        assert fragment in message, f"{fragment!r} not in {message!r}"

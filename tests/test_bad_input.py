@@ -24,18 +24,6 @@ from thesis_repro.config import REPO_ROOT
 from thesis_repro.tracking import DB_ENV, INVOCATION_ENV
 
 
-@pytest.fixture
-def config_dir(tmp_path):
-    """A writable copy of config/ (without published/) whose config.yaml names the copies."""
-    target = tmp_path / "config"
-    shutil.copytree(REPO_ROOT / "config", target, ignore=shutil.ignore_patterns("published"))
-    main_config = yaml.safe_load((target / "config.yaml").read_text())
-    for key in ("model_file", "fidelities_file", "designs_file"):
-        main_config[key] = str(target / Path(main_config[key]).name)
-    (target / "config.yaml").write_text(yaml.safe_dump(main_config))
-    return target
-
-
 def edit(name: str, change):
     """A setup step: change the parsed YAML file ``name`` of the config copy."""
 

@@ -2,26 +2,13 @@
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
 import yaml
 
-from thesis_repro.config import (REPO_ROOT, ConfigError, apply_overrides, case_config, config_hash,
+from thesis_repro.config import (ConfigError, apply_overrides, case_config, config_hash,
                                  load_config)
-
-
-@pytest.fixture
-def config_dir(tmp_path):
-    """A writable copy of config/ whose config.yaml points at the copied files."""
-    target = tmp_path / "config"
-    shutil.copytree(REPO_ROOT / "config", target, ignore=shutil.ignore_patterns("published"))
-    main = yaml.safe_load((target / "config.yaml").read_text())
-    for key in ("model_file", "fidelities_file", "designs_file"):
-        main[key] = str(target / Path(main[key]).name)
-    (target / "config.yaml").write_text(yaml.safe_dump(main))
-    return target
 
 
 def edit(path: Path, change) -> None:

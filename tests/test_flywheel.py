@@ -7,7 +7,7 @@ import copy
 import numpy as np
 import pytest
 
-from conftest import read_reference
+from conftest import assert_design_rejected, read_reference
 from thesis_repro.absorbers import flywheel
 from thesis_repro.config import ConfigError, validate_design
 from thesis_repro.model import build_crankshaft, internal_damping_coefficient
@@ -92,12 +92,7 @@ def test_thin_flywheel_truncating_to_zero_is_refused_in_thesis_fidelity_only(mak
     ({"thickness": 1.0}, ["'thickness'", "not a parameter of type 'flywheel'"]),
 ])
 def test_bad_flywheel_entries_are_rejected(project_config, change, fragments):
-    design = {**copy.deepcopy(project_config["design_table"]["flywheel_1"]), **change}
-    with pytest.raises(ConfigError) as info:
-        validate_design("flywheel_1", design, "designs.yaml")
-    message = str(info.value)
-    for fragment in ["design 'flywheel_1'", *fragments]:
-        assert fragment in message, f"{fragment!r} not in {message!r}"
+    assert_design_rejected(project_config, "flywheel_1", change, fragments)
 
 
 def test_missing_flywheel_field_is_rejected(project_config):

@@ -7,6 +7,8 @@ import copy
 import numpy as np
 import pytest
 
+from conftest import assert_design_rejected
+
 from thesis_repro.absorbers import roller
 from thesis_repro.config import ConfigError, validate_design
 from thesis_repro.io import result_dataset
@@ -132,12 +134,7 @@ def test_petroff_radius_switch_is_a_factor_eight(project_config):
     ({"clearance": 0.001}, ["'clearance'", "not a parameter of type 'roller'"]),
 ])
 def test_bad_roller_entries_are_rejected(project_config, change, fragments):
-    design = {**copy.deepcopy(project_config["design_table"]["roller_1"]), **change}
-    with pytest.raises(ConfigError) as info:
-        validate_design("roller_1", design, "designs.yaml")
-    message = str(info.value)
-    for fragment in ["design 'roller_1'", *fragments]:
-        assert fragment in message, f"{fragment!r} not in {message!r}"
+    assert_design_rejected(project_config, "roller_1", change, fragments)
 
 
 def test_missing_roller_field_is_rejected(project_config):

@@ -153,7 +153,7 @@ def test_reading_a_missing_or_foreign_store_is_a_clear_error(tmp_path):
 
 def _writer(path: str, worker: int, cases: int, start) -> None:
     """One concurrent writer: an invocation and ``cases`` runs, each started, then finished."""
-    from thesis_repro.config import config_hash, case_config, load_config
+    from thesis_repro.config import case_config, load_config
 
     config = load_config()
     store = Store(path)
