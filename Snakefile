@@ -8,6 +8,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/variants.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -15,4 +16,5 @@ rule all:
         ALL_RUNS,
         ALL_TABLES,
         DIFF_OUTPUTS,
+        REPORT_OUTPUT,
     default_target: True

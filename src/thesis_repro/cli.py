@@ -87,6 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .tracking import add_commands as add_tracking_commands
 
     add_tracking_commands(commands, _add_config_argument)
+    from .report.build import add_command as add_report_command
+
+    add_report_command(commands, _add_config_argument)
     return parser
 
 

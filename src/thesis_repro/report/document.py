@@ -11,24 +11,44 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from markupsafe import Markup, escape
+
 
 @dataclass(frozen=True)
 class Figure:
-    """A figure: inline SVG markup with its thesis number (None for figures of our own)."""
+    """A figure: inline SVG markup with its thesis number (None for figures of our own).
+
+    ``missing`` (instead of ``svg``) says why the figure is not drawn: not computable, or
+    its data were not run.
+    """
 
     anchor: str
     title: str
-    svg: str
+    svg: str = ""
     caption: str = ""
     number: str | None = None
+    missing: str = ""
+
+
+@dataclass(frozen=True)
+class Cell:
+    """A table cell: its text, an optional second line (``sub``, e.g. the relative error),
+    a CSS class (``ok``/``fail``/``flagged``/``unreproducible``/``missing``/``blank``) and a
+    footnote mark (``mark``, shown as a superscript) whose text is in the table's notes."""
+
+    text: str
+    sub: str = ""
+    css: str = ""
+    mark: str = ""
 
 
 @dataclass(frozen=True)
 class Table:
-    """A table: column headers, rows of cells (text or numbers), and notes below it.
+    """A table: column headers, rows, notes below it.
 
-    ``cell_classes`` (same shape as ``rows``, optional) gives a CSS class per cell, e.g.
-    ``ok``/``warn``/``fail``/``flagged``/``unreproducible`` for the tolerance colouring.
+    A row is a list of cells (text, numbers or :class:`Cell`), or a text: a heading row
+    across the table (e.g. a printed block's name). ``header_groups`` (optional) is a first
+    header row of ``(label, column span)``.
     """
 
     anchor: str
@@ -37,7 +57,8 @@ class Table:
     rows: list[list]
     number: str | None = None
     notes: list[str] = field(default_factory=list)
-    cell_classes: list[list[str]] | None = None
+    header_groups: list[tuple[str, int]] | None = None
+    caption: str = ""
 
 
 @dataclass(frozen=True)
@@ -45,6 +66,12 @@ class Text:
     """A paragraph of trusted HTML (written by our code, never from data files)."""
 
     html: str
+
+
+def text(template: str, *values) -> Text:
+    """A :class:`Text` from trusted HTML ``template`` with ``values`` (any text, e.g. from data
+    files) escaped into its ``{}`` placeholders."""
+    return Text(str(Markup(template).format(*(escape(str(v)) for v in values))))
 
 
 @dataclass(frozen=True)

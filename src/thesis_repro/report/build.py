@@ -1,0 +1,199 @@
+"""Build ``reports/index.html``: the thesis's results regenerated from our runs, beside the
+published values, as one self-contained page (inline SVG, inline CSS; opens offline).
+
+:func:`build_report` gathers the sections (the diff summary, Chapters Two to Four with every
+table and figure, the findings, the corrected physics, the analyses beyond the thesis),
+renders them with the jinja2 templates of ``templates/`` and writes the page atomically.
+``thesis-repro report`` (:func:`command_report`) is its command line.
+"""
+
+from __future__ import annotations
+
+import argparse
+from importlib import resources
+from pathlib import Path
+
+import jinja2
+
+from ..config import REPO_ROOT, ConfigError, load_config
+from ..diff import Diff, compute_diff
+from ..io import write_text_atomic
+from ..runs import build_plan
+from . import figures
+from .beyond import Beyond
+from .catalogue import FIGURES, TABLES
+from .chapter_four import chapter_four, chapter_three
+from .chapter_two import chapter_two
+from .corrected import Corrected
+from .document import Cell, Figure, Section, Table, Text, text
+from .findings import Findings, tracked_runs
+from .numeric_tables import percent
+from .provenance import collect
+from .results import ResultSet
+from .settings import REPORT_SETTINGS_FILE, load_report_settings
+
+#: Default output of the command line, relative to the repository.
+DEFAULT_OUTPUT = Path("reports") / "index.html"
+TEMPLATE = "index.html.j2"
+
+
+def template_files() -> list[str]:
+    """The template files of the report (inputs of the workflow's report rule)."""
+    directory = resources.files("thesis_repro.report") / "templates"
+    return sorted(str(directory / entry.name) for entry in directory.iterdir() if entry.is_file())
+
+
+def summary_section(diff: Diff) -> Section:
+    """The diff at the top: per-table mean and max error as run and as printed (the numbers
+    of ``thesis-repro diff``), then per block."""
+    def row(entry):
+        return [entry["table"], entry["block"],
+                entry["cells"], entry["as_run_n"], percent(entry["as_run_mean"]), percent(entry["as_run_max"]),
+                Cell(str(entry["as_run_outside"]), css="fail" if entry["as_run_outside"] else "ok"),
+                entry["as_printed_n"], percent(entry["as_printed_mean"]), percent(entry["as_printed_max"]),
+                entry["flagged"], entry["unreproducible"],
+                Cell(str(entry["not_computed"]), css="missing" if entry["not_computed"] else "")]
+
+    columns = ["table", "block", "cells", "n", "mean", "max", "outside", "n", "mean", "max", "flagged",
+               "unreproducible", "not computed"]
+    groups = [("", 3), ("as run", 4), ("as printed", 3), ("", 3)]
+    summary = diff.summary()
+    tables = Table("summary-diff", "Computed against published, per table", columns,
+                   [row(e) for e in summary if e["block"] == "all"], header_groups=groups,
+                   notes=[f"Tolerance {percent(diff.tolerance)} relative; exit code of thesis-repro diff: "
+                          f"{diff.exit_code}. Means and maxima leave out flagged cells and published zeros."])
+    blocks = Table("summary-blocks", "Per printed block", columns, [row(e) for e in summary if e["block"] != "all"],
+                   header_groups=groups)
+    if diff.failures:
+        verdict = f"{len(diff.failures)} as-run cell(s) outside the tolerance."
+    elif diff.not_computed:
+        verdict = f"{len(diff.not_computed)} as-run cell(s) have no current result."
+    else:
+        verdict = "Every computed as-run cell is within the tolerance."
+    return Section("section-summary", "The diff: computed against published", [
+        text("<strong>{}</strong> The same numbers as <code>thesis-repro diff</code> ({} fidelity, runs file {}).",
+             verdict, diff.fidelity, diff.runs_file), tables, blocks])
+
+
+# --------------------------------------------------------------------------------------------
+# Rendering
+# --------------------------------------------------------------------------------------------
+
+
+def _cell(value) -> dict:
+    if isinstance(value, Cell):
+        return {"text": value.text, "sub": value.sub, "css": value.css, "mark": value.mark}
+    return {"text": "" if value is None else str(value), "sub": "", "css": "", "mark": ""}
+
+
+def _block(block) -> dict:
+    if isinstance(block, Figure):
+        return {"kind": "figure", "item": block}
+    if isinstance(block, Table):
+        rows = [{"heading": row} if isinstance(row, str) else {"cells": [_cell(c) for c in row]} for row in block.rows]
+        return {"kind": "table", "item": block, "rows": rows, "width": max(len(block.columns), 1)}
+    if isinstance(block, Text):
+        return {"kind": "text", "item": block}
+    raise TypeError(f"not a report block: {block!r}")
+
+
+def _section(section: Section, level: int = 2) -> dict:
+    return {"anchor": section.anchor, "title": section.title, "level": min(level, 6),
+            "blocks": [_block(b) for b in section.blocks],
+            "subsections": [_section(s, level + 1) for s in section.subsections]}
+
+
+def _numbered(sections: list[Section]) -> tuple[dict[str, str], dict[str, str]]:
+    """Anchors of the numbered thesis tables and figures found in the sections."""
+    tables, figures = {}, {}
+
+    def walk(section):
+        for block in section.blocks:
+            if isinstance(block, Table) and block.number:
+                tables[block.number] = block.anchor
+            elif isinstance(block, Figure) and block.number:
+                figures[block.number] = block.anchor
+        for sub in section.subsections:
+            walk(sub)
+
+    for section in sections:
+        walk(section)
+    return tables, figures
+
+
+def render(sections: list[Section], provenance, title: str) -> str:
+    """The page's HTML."""
+    tables, figures = _numbered(sections)
+    environment = jinja2.Environment(loader=jinja2.PackageLoader("thesis_repro.report", "templates"),
+                                     autoescape=jinja2.select_autoescape(["html", "j2"]),
+                                     undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
+    contents = {"tables": [(n, TABLES[n], tables.get(str(n))) for n in sorted(TABLES)],
+                "figures": [(n, FIGURES[n], figures.get(str(n))) for n in sorted(FIGURES)],
+                "sections": [(s.anchor, s.title, [(sub.anchor, sub.title) for sub in s.subsections])
+                             for s in sections]}
+    return environment.get_template(TEMPLATE).render(title=title, sections=[_section(s) for s in sections],
+                                                     contents=contents, provenance=provenance)
+
+
+# --------------------------------------------------------------------------------------------
+# Entry points
+# --------------------------------------------------------------------------------------------
+
+
+def _case_files(results: ResultSet, results_dir: Path) -> list[str]:
+    files = results.case_files()
+    files += sorted(str(p.relative_to(results_dir)) for p in (results_dir / "ablation").glob("*/runs/**/*.nc"))
+    return files
+
+
+def build_report(config: dict, results_dir: Path | str, output: Path | str,
+                 settings_file: Path | str = REPORT_SETTINGS_FILE) -> Path:
+    """Build the report from the results in ``results_dir`` for the loaded workflow
+    ``config`` and write it to ``output`` (atomically). Raises
+    :class:`~thesis_repro.config.ConfigError` if the results directory has no computed
+    tables or a configuration is invalid."""
+    results_dir = Path(results_dir)
+    if not (results_dir / "tables").is_dir():
+        raise ConfigError(f"{results_dir}: no computed results (no tables/ directory): run `snakemake -j2` first, "
+                          f"or pass --results DIR")
+    settings = load_report_settings(config, settings_file)
+    figures.restart_ids()
+    plan = build_plan(config)
+    diff = compute_diff(config, results_dir, plan=plan)
+    results = ResultSet(config, results_dir, plan)
+    sections = [
+        summary_section(diff),
+        chapter_two(config, results),
+        chapter_three(),
+        chapter_four(diff, results, settings.reference),
+        Findings(config, settings, diff, results, tracked_runs(results_dir)).section(),
+        Corrected(results).section(),
+        Beyond(results, settings.reference).section(list(settings.tuning_designs), settings.tuned_designs(config)),
+    ]
+    provenance = collect(config, results_dir, _case_files(results, results_dir))
+    html = render(sections, provenance, "Pope (1997) regenerated: crankshaft bending vibration absorbers")
+    return write_text_atomic(html, output)
+
+
+def command_report(args: argparse.Namespace) -> int:
+    """``thesis-repro report``: build the HTML report from a results directory."""
+    config = load_config(args.config)
+    results = args.results
+    if results is None:  # the config's results_dir, relative to the repository (as thesis-repro diff)
+        results = Path(config.get("results_dir", "results"))
+        results = results if results.is_absolute() else REPO_ROOT / results
+    path = build_report(config, results, args.output)
+    print(f"wrote {path}")
+    return 0
+
+
+def add_command(commands, add_config_argument) -> None:
+    """Register ``thesis-repro report`` on the command-line parser."""
+    report = commands.add_parser("report", help="build the HTML report (reports/index.html)",
+                                 description="Build the self-contained HTML report of the thesis reproduction "
+                                             "from a results directory written by snakemake.")
+    report.add_argument("--results", type=Path, help="results directory (default: the config's results_dir)")
+    report.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT,
+                        help=f"output HTML file (default: {DEFAULT_OUTPUT})")
+    add_config_argument(report)
+    report.set_defaults(handler=command_report)

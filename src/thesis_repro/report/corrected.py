@@ -1,0 +1,132 @@
+"""The corrected physics: the comparison tables and figures under the corrected fidelity,
+and the evidence-based answer to "do Chapter Five's conclusions still hold?".
+
+For each statistics table of the thesis, its designs (the runs of its printed blocks) are
+shown as the workflow's corrected runs (float64, exact time, real moments, velocity damper,
+the text's firing, one window for every design), with the change against the corrected free
+end; the figure puts them beside the thesis-fidelity runs that reproduce the table.
+"""
+
+from __future__ import annotations
+
+from ..tables import STATISTIC_FIELDS
+from . import figures
+from .catalogue import TABLES
+from .conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source, chapter_five
+from .document import Cell, Figure, Section, Table, text
+from .results import ResultSet
+
+CORRECTED = "corrected"
+#: Statistics tables with a comparison of designs against engine speed.
+COMPARISON_TABLES = (3, 4, 5, 7, 8, 9, 11)
+_VERDICT_CSS = {HOLDS: "ok", FAILS: "fail", NOT_EVALUABLE: "missing"}
+
+
+def _label(key: str) -> str:
+    statistic, point = key.split("_")
+    return f"{statistic} {point}th"
+
+
+class Corrected:
+    """Builds the corrected-physics section."""
+
+    def __init__(self, results: ResultSet):
+        self.results = results
+        self.plan = results.plan
+        self.speeds = [float(r) for r in results.config["speeds_rpm"]]
+
+    def designs(self, table: int) -> list[str]:
+        """The designs of ``table``'s printed blocks (their runs are named after them)."""
+        plan = self.plan.tables.get(table)
+        return list(dict.fromkeys(run for runs in (plan.blocks.values() if plan else []) for run in runs.values()))
+
+    def _title(self, design: str) -> str:
+        return self.results.config["design_table"].get(design, {}).get("title", design)
+
+    def table(self, table: int) -> Table:
+        """The corrected statistics [in] of ``table``'s designs per speed, with the change against the
+        corrected free end."""
+        rows, notes = [], {}
+        designs = self.designs(table)
+        for rpm in self.speeds:
+            free = self.results.plain(CORRECTED, "free_end", rpm)
+            row = [f"{rpm:g}"]
+            for design in designs:
+                case = self.results.plain(CORRECTED, design, rpm)
+                if not case.ok:
+                    mark = notes.setdefault(f"{case.status}: {case.reason}", str(len(notes) + 1))
+                    row += [Cell(case.status.replace("_", " "), css="missing", mark=mark)] + [""] * 3
+                    continue
+                for key in STATISTIC_FIELDS:
+                    change = ""
+                    if design != "free_end" and free.ok:
+                        change = f"{100 * (case.statistics[key] / free.statistics[key] - 1):+.1f} %"
+                    row.append(Cell(f"{case.statistics[key]:.6f}", change))
+            rows.append(row)
+        return Table(f"corrected-table-{table}", f"Corrected physics: the designs of Table {table} ({TABLES[table]})",
+                     ["rpm", *(_label(k) for _ in designs for k in STATISTIC_FIELDS)], rows,
+                     header_groups=[("", 1), *((self._title(d), 4) for d in designs)],
+                     notes=["Second line: change against the corrected free end at the same speed."]
+                     + [f"[{m}] {t}" for t, m in notes.items()])
+
+    def figure(self, table: int) -> Figure:
+        """The four statistics [in] of ``table``'s designs against speed, corrected and thesis as run."""
+        designs = self.designs(table)
+        panels, secondary = {}, {"__label__": "thesis fidelity as run"}
+        for key in ("sum_19", "max_19", "sum_10", "max_10"):
+            ylabel = f"FFT amplitude {_label(key)} (in)"
+            panels[ylabel] = {self._title(d): {c.rpm: c.statistics[key] for rpm in self.speeds
+                                               for c in [self.results.plain(CORRECTED, d, rpm)] if c.ok}
+                              for d in designs}
+            secondary[ylabel] = {self._title(d): {c.rpm: c.statistics[key] for rpm in self.speeds
+                                                  for c in [self.results.published_run(d, rpm)] if c.ok}
+                                 for d in designs if d in self.plan.titles}
+        return Figure(f"corrected-figure-{table}", f"Corrected physics: the designs of Table {table} against engine "
+                      f"speed", figures.statistic_panels(panels, secondary=secondary),
+                      caption="Solid: corrected fidelity (one window for every design). Dotted: the thesis-fidelity "
+                              "runs that reproduce the published table.")
+
+    def sources(self) -> list[Source]:
+        """The three sources the conclusions are tested on."""
+        results = self.results
+
+        def as_run(design, rpm):
+            if design in self.plan.titles:
+                return results.published_run(design, rpm)
+            return results.plain(self.plan.fidelity, design, rpm)
+
+        def signal(case, point):
+            return results.series(case, point)[2]
+
+        return [Source("thesis fidelity, as the tables were run", as_run, results.peaks, signal),
+                Source("thesis fidelity, one window for all designs",
+                       lambda d, r: results.plain(self.plan.fidelity, d, r), results.peaks, signal),
+                Source("corrected physics", lambda d, r: results.plain(CORRECTED, d, r), results.peaks, signal)]
+
+    def conclusions(self) -> Table:
+        """Chapter Five's conclusions, each tested on the three sources."""
+        sources = self.sources()
+        rows, tally = [], {s.label: {HOLDS: 0, FAILS: 0, NOT_EVALUABLE: 0} for s in sources}
+        for conclusion in chapter_five():
+            row = [Cell(conclusion.quote, css="text")]
+            for source in sources:
+                verdict = conclusion.test(source, self.speeds)
+                tally[source.label][verdict.status] += 1
+                row.append(Cell(verdict.status, verdict.evidence, f"{_VERDICT_CSS[verdict.status]} text"))
+            rows.append(row)
+        summary = [f"{label}: {t[HOLDS]} hold, {t[FAILS]} do not hold, {t[NOT_EVALUABLE]} not evaluable"
+                   for label, t in tally.items()]
+        return Table("corrected-conclusions", "Do Chapter Five's conclusions still hold?",
+                     ["conclusion (Chapter Five)", *(s.label for s in sources)], rows,
+                     notes=["Each verdict and its evidence are computed from the statistics of the source (means "
+                            "over the speeds every compared design has; 'lowers' = below the free end's statistic "
+                            "at the same speed).", *summary])
+
+    def section(self) -> Section:
+        """The corrected-physics section."""
+        blocks = [text("The same comparisons with the physics done right (docs/fidelity-switches.md): the "
+                       "workflow's corrected-fidelity runs. Every design sees the same window, so a difference "
+                       "between two designs is the designs' own."), self.conclusions()]
+        for table in COMPARISON_TABLES:
+            blocks += [self.table(table), self.figure(table)]
+        return Section("section-corrected", "Corrected physics", blocks)
