@@ -19,7 +19,7 @@ from thesis_repro.report.conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source,
     only_reducer
 from thesis_repro.report.divergence import rk4_amplification
 from thesis_repro.report.model_tables import mass_table
-from thesis_repro.report.numeric_tables import percent
+from thesis_repro.diff import percent
 from thesis_repro.report.provenance import workflow_config_hash
 from thesis_repro.report.results import Case
 from thesis_repro.report.settings import load_report_settings

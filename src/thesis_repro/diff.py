@@ -330,7 +330,7 @@ class Diff:
         """The diff as a Markdown report: summary, exceptions, then every cell per table."""
         out = [f"# Computed vs published tables ({self.fidelity} fidelity)", "",
                f"Results `{self.results_dir}`; run configurations `{self.runs_file}`; tolerance "
-               f"{_percent(self.tolerance)} relative. *As run*: the run that reproduces the table "
+               f"{percent(self.tolerance)} relative. *As run*: the run that reproduces the table "
                f"(reproduction audit); *as printed*: the Appendix A listing's own configuration. "
                f"Means and maxima leave out flagged cells (suspected typos, copies inconsistent with "
                f"another table, reduced-precision prints) and published zeros; typos and inconsistent "
@@ -340,9 +340,9 @@ class Diff:
                "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for row in self.summary():
             out.append(f"| {row['table']} | {'**all**' if row['block'] == 'all' else row['block']} | {row['run']} "
-                       f"| {row['cells']} | {row['as_run_n']} | {_percent(row['as_run_mean'])} "
-                       f"| {_percent(row['as_run_max'])} | {row['as_run_outside']} | {row['as_printed_n']} "
-                       f"| {_percent(row['as_printed_mean'])} | {_percent(row['as_printed_max'])} "
+                       f"| {row['cells']} | {row['as_run_n']} | {percent(row['as_run_mean'])} "
+                       f"| {percent(row['as_run_max'])} | {row['as_run_outside']} | {row['as_printed_n']} "
+                       f"| {percent(row['as_printed_mean'])} | {percent(row['as_printed_max'])} "
                        f"| {row['flagged']} | {row['unreproducible']} | {row['not_computed']} |")
         out += self._configurations()
         out += self._cell_section("Cells outside the tolerance (as run)", self.failures)
@@ -393,8 +393,8 @@ class Diff:
                 status += f": {d.as_run.reason}"
             out.append(f"| {c.design} | {c.rpm} | {c.point} | {c.statistic} | "
                        f"{'' if c.frequency_hz is None else f'{c.frequency_hz:g}'} | {c.value_text} | "
-                       f"{_number(d.as_run.value)} | {_percent(d.as_run.rel_error)} | "
-                       f"{_number(d.as_printed.value)} | {_percent(d.as_printed.rel_error)} | {status} | "
+                       f"{_number(d.as_run.value)} | {percent(d.as_run.rel_error)} | "
+                       f"{_number(d.as_printed.value)} | {percent(d.as_printed.rel_error)} | {status} | "
                        f"{_escape(c.note)} |")
         return out
 
@@ -414,7 +414,8 @@ class Diff:
         return out
 
 
-def _percent(value: float | None) -> str:
+def percent(value: float | None) -> str:
+    """A relative error as ``0.00164 %`` (three significant digits; empty for None or NaN)."""
     return "" if value is None or not math.isfinite(value) else f"{100 * value:.3g} %"
 
 

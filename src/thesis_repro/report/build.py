@@ -27,7 +27,7 @@ from .chapter_two import chapter_two
 from .corrected import Corrected
 from .document import Cell, Figure, Section, Table, Text, text
 from .findings import Findings, tracked_runs
-from .numeric_tables import percent
+from ..diff import percent
 from .provenance import collect
 from .results import ResultSet
 from .settings import REPORT_SETTINGS_FILE, load_report_settings

@@ -17,7 +17,8 @@ from .chapter_two import FREE_END_RPM
 from .document import Cell, Section, Table, text
 from .evidence import kernel_speed, spread, window_artefacts
 from .model_tables import mass_table
-from .numeric_tables import FLAG_NAMES, percent
+from ..diff import percent
+from .numeric_tables import FLAG_NAMES
 from .results import ResultSet
 from .settings import ReportSettings
 from .spectra import drift_ratio, largest_peak_near

@@ -11,12 +11,12 @@ unreproducible and not computed cells carry a footnote with the reason.
 
 from __future__ import annotations
 
-import math
 
 from ..diff import COMPUTED, CellDiff, Diff
 from ..runs import KINDS
 from .catalogue import TABLES
 from .document import Cell, Table
+from ..diff import percent
 
 #: Column groups of a statistics block, in the thesis's order.
 STATISTIC_COLUMNS = (("sum", 10), ("max", 10), ("sum", 19), ("max", 19))
@@ -27,11 +27,6 @@ FLAG_NAMES = {"typo": "suspected typo", "inconsistent": "inconsistent with anoth
 NOT_COMPUTED_TEXT = {"pending": "pending", "not_selected": "not run", "not_run": "not run", "missing": "missing",
                      "stale": "stale", "incomplete": "diverged/incomplete", "no_run_config": "no run",
                      "no_peak": "no peak"}
-
-
-def percent(value: float | None) -> str:
-    """A relative error as ``0.00164 %`` (three significant digits, as ``thesis-repro diff``)."""
-    return "" if value is None or not math.isfinite(value) else f"{100 * value:.3g} %"
 
 
 class _Notes:
