@@ -63,3 +63,19 @@ def assert_design_rejected(config: dict, name: str, change: dict, fragments) -> 
     message = str(info.value)
     for fragment in [f"design {name!r}", *fragments]:
         assert fragment in message, f"{fragment!r} not in {message!r}"
+
+
+def listing_columns(result) -> np.ndarray:
+    """A result in the reference files' columns: T, Y(19), Y(37), Y(57), Y(75) (float64)."""
+    return np.column_stack([result.listing_time, result.displacement[:, 9], result.displacement[:, 18],
+                            result.rotation[:, 9], result.rotation[:, 18]]).astype(np.float64)
+
+
+def assert_matches_reference(result, reference: np.ndarray) -> None:
+    """Bit for bit as printed: max |ours − reference| ≤ 1e-6 × max |reference| per column."""
+    ours = listing_columns(result)
+    assert ours.shape == reference.shape == (4096, 5)
+    for column in range(5):
+        scale = np.max(np.abs(reference[:, column]))
+        error = np.max(np.abs(ours[:, column] - reference[:, column]))
+        assert error <= 1e-6 * scale, f"column {column}: max error {error:.3e} vs scale {scale:.3e}"

@@ -7,7 +7,7 @@ import copy
 import numpy as np
 import pytest
 
-from conftest import assert_design_rejected, read_reference
+from conftest import assert_design_rejected, assert_matches_reference, read_reference
 from thesis_repro.absorbers import flywheel
 from thesis_repro.config import ConfigError, validate_design
 from thesis_repro.model import build_crankshaft, internal_damping_coefficient
@@ -31,13 +31,7 @@ def test_thesis_fidelity_reproduces_the_flywheel_program(make_case):
     assert header[4] == 0.0          # bdamp: the flywheel listing adds no ground damper
     result = simulate(case)
     assert result.status == "ok"
-    ours = np.column_stack([result.listing_time, result.displacement[:, 9], result.displacement[:, 18],
-                            result.rotation[:, 9], result.rotation[:, 18]]).astype(np.float64)
-    assert ours.shape == reference.shape == (4096, 5)
-    for column in range(5):
-        scale = np.max(np.abs(reference[:, column]))
-        error = np.max(np.abs(ours[:, column] - reference[:, column]))
-        assert error <= 1e-6 * scale, f"column {column}: max error {error:.3e} vs scale {scale:.3e}"
+    assert_matches_reference(result, reference)
 
 
 def test_integer_quirk_runs_design_2_one_inch_thick(crankshaft):
