@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import argparse
 
-from thesis_repro.config import case_config, load_config
-from thesis_repro.simulate import simulate
+from thesis_repro.config.case import case_config
+from thesis_repro.config.loader import load_config
+from thesis_repro.solver.simulate import simulate
 
 
 def main() -> None:

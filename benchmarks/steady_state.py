@@ -3,7 +3,7 @@
     python benchmarks/steady_state.py [--design free_end] [--step 10] [--rk4-rpm 3000 5000]
 
 Runs the frequency-domain sweep 1500–6000 rev/min every --step rev/min
-(:func:`thesis_repro.steady_state.sweep`, compilation and the one-off force series excluded),
+(:func:`thesis_repro.frequency.steady_state.sweep`, compilation and the one-off force series excluded),
 then one corrected-fidelity RK4 case at each --rk4-rpm speed. RK4 time scales with the number
 of steps, 150 revolutions / (rpm/60) / dt, so the RK4 time of the whole sweep is estimated as
 (measured µs per step) × (total steps of all its speeds). Prints both times and their ratio.
@@ -16,9 +16,11 @@ import time
 
 import numpy as np
 
-from thesis_repro.config import case_config, load_config
-from thesis_repro.simulate import run_end_time, simulate
-from thesis_repro.steady_state import steady_state, sweep
+from thesis_repro.config.case import case_config
+from thesis_repro.config.loader import load_config
+from thesis_repro.frequency.steady_state import steady_state, sweep
+from thesis_repro.solver.inputs import run_end_time
+from thesis_repro.solver.simulate import simulate
 
 
 def main() -> None:

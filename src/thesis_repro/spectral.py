@@ -48,6 +48,10 @@ __all__ = [
     "band_statistics",
     "band_peaks",
     "case_statistics",
+    "WindowAnalysis",
+    "window_analysis",
+    "file_window_analysis",
+    "window_statistics",
 ]
 
 #: Number of samples per FFT in the thesis (PSPlot's maximum, a power of two).
@@ -527,3 +531,47 @@ def _available_points(dataset: Any) -> str:
         return f" (available: {labels.tolist()})"
     except Exception:  # only for the message; never mask the original problem
         return ""
+
+
+@dataclass(frozen=True)
+class WindowAnalysis:
+    """How the band statistics of one output window are computed.
+
+    ``n_samples`` (FFT length N), ``sample_rate_hz`` [Hz] of the window's samples,
+    ``band_hz`` [Hz], band-edge ``convention`` and the mass ``points`` analysed.
+    """
+
+    n_samples: int
+    sample_rate_hz: float
+    band_hz: tuple[float, float] = THESIS_BAND_HZ
+    convention: str = BAND_CONVENTIONS[0]
+    points: tuple[int, ...] = THESIS_POINTS
+
+
+def window_analysis(n_samples: int, sample_every: int, dt_s: float) -> WindowAnalysis:
+    """The analysis of a window of ``n_samples`` samples taken every ``sample_every`` RK4 steps
+    of ``dt_s`` seconds: sample rate 1 / (sample_every × dt) [Hz], rounded to 12 significant
+    digits (exactly 5000 Hz for the thesis's 200 × 1 µs), the thesis band and points."""
+    rate = 1.0 / (sample_every * dt_s)
+    return WindowAnalysis(n_samples=int(n_samples), sample_rate_hz=float(f"{rate:.12g}"))
+
+
+def file_window_analysis(dataset: Any) -> WindowAnalysis:
+    """The analysis of a case file's window, from its own attributes ``solver_n_samples``,
+    ``solver_sample_every`` and ``solver_dt`` (written with every case file); ValueError
+    naming the missing attribute."""
+    attrs = dataset.attrs
+    missing = [k for k in ("solver_n_samples", "solver_sample_every", "solver_dt") if k not in attrs]
+    if missing:
+        raise ValueError(f"the file does not record its sampling (attributes {', '.join(missing)} missing)")
+    return window_analysis(int(attrs["solver_n_samples"]), int(attrs["solver_sample_every"]),
+                           float(attrs["solver_dt"]))
+
+
+def window_statistics(dataset: Any, analysis: WindowAnalysis) -> dict[str, float]:
+    """The band statistics (sum and max of the FFT amplitude, unit of the data: inch) of every
+    point of ``analysis`` in a case's window: the one function behind the tables, the tracking
+    store and ``thesis-repro stats``."""
+    return case_statistics(dataset, points=analysis.points, n_samples=analysis.n_samples,
+                           sample_rate_hz=analysis.sample_rate_hz, band_hz=analysis.band_hz,
+                           convention=analysis.convention)

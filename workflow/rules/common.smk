@@ -6,10 +6,11 @@ import sys
 # (the modal and steady-state analyses) slow down 10-20x from oversubscription.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from thesis_repro.config import ConfigError, load_workflow_config
-from thesis_repro.io import record_path
-from thesis_repro.runs import run_file
-from thesis_repro import tracking
+from thesis_repro.errors import ConfigError
+from thesis_repro.config.loader import load_workflow_config
+from thesis_repro.storage.layout import record_path
+from thesis_repro.storage.layout import run_file
+from thesis_repro.storage import tracking
 
 try:
     SETTINGS = load_workflow_config(config)
@@ -38,7 +39,7 @@ wildcard_constraints:
 
 
 # Every invocation (not dry runs) is recorded in the tracking store, {results_dir}/tracking.sqlite;
-# the jobs record their cases in it (thesis_repro.tracking).
+# the jobs record their cases in it (thesis_repro.storage.tracking).
 onstart:
     tracking.workflow_started(SETTINGS, log)
 

@@ -1,10 +1,10 @@
-# The HTML report (issue 5): reports/index.html, and the data of its sections that the
+# The HTML report: reports/index.html, and the data of its sections that the
 # workflow's own runs do not give (thesis_repro.report): the quirk ablation's extra runs
 # (results/ablation/{switch}/), the elastomer divergence evidence (results/findings/), and
 # the analyses beyond the thesis (results/beyond/). What they compute is config/report.yaml.
-from thesis_repro.report.ablation import ablated_switches
+from thesis_repro.studies.ablation import ablated_switches, ablation_case_jobs
 from thesis_repro.report.build import template_files
-from thesis_repro.report.settings import REPORT_SETTINGS_FILE, load_report_settings
+from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
 
 try:
     REPORT_SETTINGS = load_report_settings(SETTINGS)
@@ -26,8 +26,38 @@ wildcard_constraints:
     tuned="|".join(TUNED_DESIGNS) or "^$",
 
 
+# The ablation's cases are ordinary jobs (a few cases each, one NetCDF file and run record per
+# case, so -j sees them and a rerun resumes); one job per switch then tabulates and diffs them.
+ABLATION_CASES = {switch: ablation_case_jobs(SETTINGS, REPORT_SETTINGS, switch, CASES_PER_JOB)
+                  for switch in ABLATION_SWITCHES}
+
+
+def ablation_records(switch, paths):
+    """The run records ({rpm}.json) of ablation case files (relative to the switch's directory)."""
+    return [str(record_path(f"{RESULTS}/ablation/{switch}/{path}")) for path in paths]
+
+
+for switch, jobs in ABLATION_CASES.items():
+    for job_index, job_paths in enumerate(jobs):
+
+        rule:
+            name:
+                f"ablation_cases_{switch}_{job_index}"
+            output:
+                ablation_records(switch, job_paths),
+            params:
+                switch=switch,
+                paths=list(job_paths),
+                results=RESULTS,
+            log:
+                f"{RESULTS}/logs/ablation/{switch}/cases{job_index}.log",
+            script:
+                "../scripts/ablation_cases.py"
+
+
 rule ablation:
     input:
+        lambda wildcards: [r for job in ABLATION_CASES[wildcards.switch] for r in ablation_records(wildcards.switch, job)],
         RUN_PLAN.source,
         REPORT_SETTINGS_FILE,
     output:

@@ -1,9 +1,9 @@
-# Per-case statistics gathered into one table per fidelity and design (thesis_repro.tables):
+# Per-case statistics gathered into one table per fidelity and design (thesis_repro.reproduction.statistics):
 # results/tables/{fidelity}/{design}.csv, .peaks.csv and .nc; and the diff against the
-# published tables (thesis_repro.diff): results/diff.md and results/diff.json.
+# published tables (thesis_repro.reproduction.diff): results/diff.md and results/diff.json.
 # One job per fidelity computes the statistics of all its cases.
-from thesis_repro.published import default_directory as published_directory
-from thesis_repro.tables import design_table_paths
+from thesis_repro.reproduction.published import default_directory as published_directory
+from thesis_repro.storage.layout import design_table_paths
 
 TABLE_FILES = {
     fidelity: {design: [run_file(fidelity, design, rpm) for rpm in SETTINGS["speeds_rpm"]]

@@ -1,9 +1,9 @@
 # Extra runs of the published tables' run configurations (config/published/runs.yaml,
-# thesis_repro.runs): every spec that is not a plain workflow run is a variant, simulated
+# thesis_repro.reproduction.run_plan): every spec that is not a plain workflow run is a variant, simulated
 # to results/runs/{fidelity}/{design}/{variant}/{rpm}.nc (with its run record {rpm}.json,
 # the rule's output); identical configurations share one file. One job simulates up to cases_per_job speeds of one design and variant.
-from thesis_repro.config import config_hash
-from thesis_repro.runs import build_plan
+from thesis_repro.config.case import config_hash
+from thesis_repro.reproduction.run_plan import build_plan
 
 try:
     RUN_PLAN = build_plan(SETTINGS)

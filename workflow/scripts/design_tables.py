@@ -1,6 +1,5 @@
-"""Snakemake wrapper: the statistics tables of one fidelity (thesis_repro.tables.write_tables)."""
-from thesis_repro.runner import guarded_job
-from thesis_repro.tables import write_tables
+"""Snakemake wrapper: the band-statistics tables of one fidelity (thesis_repro.jobs.tables_job)."""
+from thesis_repro.jobs import tables_job
 
-guarded_job(snakemake.log[0], lambda log: write_tables(snakemake.params.results, snakemake.wildcards.fidelity,
-                                                       dict(snakemake.params.files)))
+tables_job(snakemake.config, snakemake.params.results, snakemake.wildcards.fidelity, snakemake.params.files,
+           snakemake.log[0])

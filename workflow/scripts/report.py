@@ -1,4 +1,4 @@
-"""Snakemake wrapper: reports/index.html (thesis_repro.report.jobs.report_job)."""
-from thesis_repro.report.jobs import report_job
+"""Snakemake wrapper: reports/index.html (thesis_repro.jobs.report_job)."""
+from thesis_repro.jobs import report_job
 
 report_job(snakemake.config, snakemake.params.results, snakemake.output[0], snakemake.log[0])

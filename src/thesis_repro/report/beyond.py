@@ -1,4 +1,4 @@
-"""The report's sections beyond the thesis (issue 7): modes, Campbell diagram, RK4 against
+"""The report's sections beyond the thesis: modes, Campbell diagram, RK4 against
 the exact steady state, the dense sweep with order tracking, and the tuned absorbers.
 
 Everything is read from the workflow's ``results/beyond/`` files (:mod:`.beyond_data`); a
@@ -12,12 +12,12 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..tables import STATISTIC_FIELDS
-from . import figures
-from .document import Cell, Figure, Section, Table, Text, text
-from .results import ResultSet
+from thesis_repro.report import figures
+from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
+from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.reproduction.statistics import STATISTIC_FIELDS
 
-#: Agreement required between RK4 and the steady state (issue 7: 1e-3 relative).
+#: Agreement required between RK4 and the steady state (1e-3 relative).
 AGREEMENT = 1e-3
 #: Engine orders drawn as lines in the order-tracking figure.
 TRACKED_ORDERS = (0.5, 1.0, 2.0, 3.0, 4.0)
@@ -60,7 +60,7 @@ class Beyond:
                 for d in data["design"].values]
         table = Table("beyond-modes-table", f"Lowest damped modes at {data.attrs['rpm']:g} rev/min (corrected machine)",
                       ["design", *(f"mode {m} (Hz)" for m in data["mode"].values)], rows,
-                      notes=["thesis_repro.modal on the linear model of thesis_repro.linear (the RK4 kernel's own "
+                      notes=["thesis_repro.frequency.modal on the linear model of thesis_repro.frequency.linear (the RK4 kernel's own "
                              "arrays): damped frequency, damping ratio ζ below."])
         first = str(data["design"].values[0])
         shapes = {f"mode {m}: {data['frequency_hz'].sel(design=first, mode=m).item():.0f} Hz":
@@ -141,7 +141,7 @@ class Beyond:
                       notes=[data.attrs.get("comment", "")])
         return Section("beyond-agreement", "RK4 against the exact steady state", [
             text("Band statistics of the workflow's corrected RK4 runs against the exact periodic steady state "
-                 "(thesis_repro.steady_state), same sample times: {} of {} cases agree within {} in all four "
+                 "(thesis_repro.frequency.steady_state), same sample times: {} of {} cases agree within {} in all four "
                  "statistics; the largest difference is {}.", within, data.sizes["case"], f"{AGREEMENT:g}",
                  f"{worst_all:.1e}"), table])
 
@@ -240,7 +240,7 @@ class Beyond:
                         ["design", "range (rev/min)", "best parameters", "J start → best (in)", "free end J (in)",
                          "RK4 check at (rev/min)", "steady/RK4 − 1"], rows,
                         notes=["J = mean band sum at point 19 over 16 speeds of the range (exact steady state, "
-                               "thesis_repro.tuning, Powell); second line of the free-end column: the tuned "
+                               "thesis_repro.frequency.tuning, Powell); second line of the free-end column: the tuned "
                                "design's J against it."])]
         if series:
             blocks.insert(0, text("Lowest J per speed range, tuned designs and the free end — {}.",

@@ -9,28 +9,27 @@ renders them with the jinja2 templates of ``templates/`` and writes the page ato
 
 from __future__ import annotations
 
-import argparse
 from importlib import resources
 from pathlib import Path
 
 import jinja2
 
-from ..config import REPO_ROOT, ConfigError, load_config
-from ..diff import Diff, compute_diff
-from ..io import write_text_atomic
-from ..runs import build_plan
-from . import figures
-from .beyond import Beyond
-from .catalogue import FIGURES, TABLES
-from .chapter_four import chapter_four, chapter_three
-from .chapter_two import chapter_two
-from .corrected import Corrected
-from .document import Cell, Figure, Section, Table, Text, text
-from .findings import Findings, tracked_runs
-from ..diff import percent
-from .provenance import collect
-from .results import ResultSet
-from .settings import REPORT_SETTINGS_FILE, load_report_settings
+from thesis_repro.errors import ConfigError
+from thesis_repro.report import figures
+from thesis_repro.report.beyond import Beyond
+from thesis_repro.report.catalogue import FIGURES, TABLES
+from thesis_repro.report.chapter_four import chapter_four, chapter_three
+from thesis_repro.report.chapter_two import chapter_two
+from thesis_repro.report.corrected import Corrected
+from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
+from thesis_repro.report.findings import Findings, tracked_runs
+from thesis_repro.report.footer import collect
+from thesis_repro.reproduction.diff import Diff, percent, read_diff
+from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.storage.atomic import write_text_atomic
+from thesis_repro.storage.layout import DIFF_JSON
+from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
 
 #: Default output of the command line, relative to the repository.
 DEFAULT_OUTPUT = Path("reports") / "index.html"
@@ -150,16 +149,16 @@ def build_report(config: dict, results_dir: Path | str, output: Path | str,
                  settings_file: Path | str = REPORT_SETTINGS_FILE) -> Path:
     """Build the report from the results in ``results_dir`` for the loaded workflow
     ``config`` and write it to ``output`` (atomically). Raises
-    :class:`~thesis_repro.config.ConfigError` if the results directory has no computed
+    :class:`~thesis_repro.errors.ConfigError` if the results directory has no computed
     tables or a configuration is invalid."""
     results_dir = Path(results_dir)
-    if not (results_dir / "tables").is_dir():
-        raise ConfigError(f"{results_dir}: no computed results (no tables/ directory): run `snakemake -j2` first, "
-                          f"or pass --results DIR")
+    if not (results_dir / "tables").is_dir() or not (results_dir / DIFF_JSON).is_file():
+        raise ConfigError(f"{results_dir}: no computed results (no tables/ directory or no {DIFF_JSON}): run "
+                          f"`snakemake -j2` first, or pass --results DIR")
     settings = load_report_settings(config, settings_file)
     figures.restart_ids()
     plan = build_plan(config)
-    diff = compute_diff(config, results_dir, plan=plan)
+    diff = read_diff(results_dir / DIFF_JSON, plan)  # as the diff rule wrote it
     results = ResultSet(config, results_dir, plan)
     sections = [
         summary_section(diff),
@@ -175,25 +174,5 @@ def build_report(config: dict, results_dir: Path | str, output: Path | str,
     return write_text_atomic(html, output)
 
 
-def command_report(args: argparse.Namespace) -> int:
-    """``thesis-repro report``: build the HTML report from a results directory."""
-    config = load_config(args.config)
-    results = args.results
-    if results is None:  # the config's results_dir, relative to the repository (as thesis-repro diff)
-        results = Path(config.get("results_dir", "results"))
-        results = results if results.is_absolute() else REPO_ROOT / results
-    path = build_report(config, results, args.output)
-    print(f"wrote {path}")
-    return 0
 
 
-def add_command(commands, add_config_argument) -> None:
-    """Register ``thesis-repro report`` on the command-line parser."""
-    report = commands.add_parser("report", help="build the HTML report (reports/index.html)",
-                                 description="Build the self-contained HTML report of the thesis reproduction "
-                                             "from a results directory written by snakemake.")
-    report.add_argument("--results", type=Path, help="results directory (default: the config's results_dir)")
-    report.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT,
-                        help=f"output HTML file (default: {DEFAULT_OUTPUT})")
-    add_config_argument(report)
-    report.set_defaults(handler=command_report)

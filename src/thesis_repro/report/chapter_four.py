@@ -1,6 +1,6 @@
 """Chapters Three and Four of the report: Tables 3–11 and Figures 8–56 in the thesis's order.
 
-Our curves are the thesis-fidelity cases of each printed block's run (:mod:`thesis_repro.runs`:
+Our curves are the thesis-fidelity cases of each printed block's run (:mod:`thesis_repro.reproduction.run_plan`:
 *as run*, the run that reproduces the table; *as printed*, the listing's own configuration,
 dotted); the published values are overlaid as open markers. A block whose case is not
 available (not run by the workflow, unreproducible, diverged, missing) is named in the
@@ -9,15 +9,21 @@ caption with the reason.
 
 from __future__ import annotations
 
-from ..diff import Diff
-from ..spectral import THESIS_BAND_HZ, THESIS_POINTS, amplitude_spectrum
-from . import figures
-from .catalogue import FIGURES, FREE_END_ONLY, STATISTIC_FIGURES
-from .chapter_two import FREE_END_RPM, not_computed_figure
-from .document import Figure, Section, text
-from .numeric_tables import thesis_table
-from .results import Case, ResultSet
-from .spectra import drift_ratio, increases_at, largest_peak_near, psplot_test_signal, spectral_peaks
+from thesis_repro.report import figures
+from thesis_repro.report.catalogue import FIGURES, FREE_END_ONLY, STATISTIC_FIGURES
+from thesis_repro.report.chapter_two import FREE_END_RPM, not_computed_figure
+from thesis_repro.report.document import Figure, Section, text
+from thesis_repro.report.numeric_tables import thesis_table
+from thesis_repro.report.spectrum_features import (
+    drift_ratio,
+    increases_at,
+    largest_peak_near,
+    psplot_test_signal,
+    spectral_peaks,
+)
+from thesis_repro.reproduction.diff import Diff
+from thesis_repro.reproduction.results import Case, ResultSet
+from thesis_repro.spectral import THESIS_BAND_HZ, THESIS_POINTS, amplitude_spectrum
 
 #: Speeds of Figure 21 (the thesis: "all the speeds were not included in the interest of clarity").
 FIGURE_21_RPM = (1500, 3000, 4500, 5500)

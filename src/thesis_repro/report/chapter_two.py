@@ -2,7 +2,7 @@
 configuration and the free-end run at 4000 rev/min.
 
 Figures 1–2 are drawn from ``config/model.yaml``; Figures 5–6 evaluate the excitation of
-:mod:`thesis_repro.excitation` (both the listing's and the exact π); Figure 7 is the
+:mod:`thesis_repro.model.excitation` (both the listing's and the exact π); Figure 7 is the
 thesis-fidelity free-end response at 4000 rev/min of the run that reproduces the tables.
 """
 
@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..excitation import connecting_rod_force, force_parameters, gas_torque
-from ..published import load_published
-from . import figures
-from .catalogue import FIGURES, NOT_COMPUTED, TABLES
-from .document import Figure, Section, Table, text
-from .model_tables import mass_table, state_numbering
-from .results import ResultSet
-from .spectra import dominant_frequency, drift_ratio
+from thesis_repro.model.excitation import connecting_rod_force, force_parameters, gas_torque
+from thesis_repro.report import figures
+from thesis_repro.report.catalogue import FIGURES, NOT_COMPUTED, TABLES
+from thesis_repro.report.document import Figure, Section, Table, text
+from thesis_repro.report.model_tables import mass_table, state_numbering
+from thesis_repro.report.spectrum_features import dominant_frequency, drift_ratio
+from thesis_repro.reproduction.published import load_published
+from thesis_repro.reproduction.results import ResultSet
 
 #: The thesis's crank index ("a 0-180-180-0 cylinder index design", Chapter Two), in the
 #: order of the piston points.
@@ -91,7 +91,7 @@ def table_two(model: dict) -> Table:
         f"{shaft['weight_density']:g} × {shaft['element_length']:g} × {shaft['outer_diameter']:g}² = "
         f"{shaft['weight_density'] * shaft['element_length'] * shaft['outer_diameter'] ** 2:.4f} lb (a square "
         f"section of side OD; Chapter Two: \"a 2.25 inch diameter by 1.025 inch solid shaft weighing 1.45 lbs\").",
-        f"listing: thesis_repro.model.build_crankshaft (float64, π = 3.14159), what the programs ran with: segment "
+        f"listing: thesis_repro.model.crankshaft.build_crankshaft (float64, π = 3.14159), what the programs ran with: segment "
         f"L·π·OD²/4·ρ and the listing's crank webs (Mass(5) = 0.0045781, Mass(9) = 0.00735787). Weight = mass × "
         f"{shaft['gravity']:g} in/s²; the masses exclude the piston addition, the weights include it.",
         f"Total weight: {computed.total_weight_text:.4f} lb by the text's arithmetic, "
@@ -116,7 +116,7 @@ def figure_five(model: dict) -> Figure:
     degrees, curves = _excitation_curves(model, gas_torque)
     svg = figures.line_plot(degrees, curves, "crank angle (deg)", "gas torque (lbf·in)")
     return Figure("figure-5", FIGURES[5], svg, number="5", caption=(
-        f"thesis_repro.excitation.gas_torque: Tmax = {model['excitation']['max_torque']:g} lbf·in sine for 180°, "
+        f"thesis_repro.model.excitation.gas_torque: Tmax = {model['excitation']['max_torque']:g} lbf·in sine for 180°, "
         f"{model['excitation']['exhaust_torque_fraction']:g}·Tmax for 420°, "
         f"{model['excitation']['tail_torque_fraction']:g}·Tmax·sin 2θ for the last 120°."))
 
@@ -128,7 +128,7 @@ def figure_six(model: dict) -> Figure:
     clipped = {label: np.clip(values, -limit, limit) for label, values in curves.items()}
     svg = figures.line_plot(degrees, clipped, "crank angle (deg)", "connecting-rod force (lbf)")
     return Figure("figure-6", FIGURES[6], svg, number="6", caption=(
-        f"thesis_repro.excitation.connecting_rod_force (the listing's Force subroutine), sampled every 0.1°, "
+        f"thesis_repro.model.excitation.connecting_rod_force (the listing's Force subroutine), sampled every 0.1°, "
         f"drawn within ±{limit:g} lbf: the force has a pole just after each firing TDC "
         f"(docs/beyond-the-thesis.md, section 4)."))
 

@@ -15,9 +15,9 @@ from typing import Callable
 
 import numpy as np
 
-from ..spectral import amplitude_spectrum
-from .evidence import fraction_in_range
-from .results import Case
+from thesis_repro.report.evidence import fraction_in_range
+from thesis_repro.reproduction.results import Case
+from thesis_repro.spectral import amplitude_spectrum
 
 HOLDS, FAILS, NOT_EVALUABLE = "holds", "does not hold", "not evaluable"
 

@@ -9,12 +9,12 @@ end; the figure puts them beside the thesis-fidelity runs that reproduce the tab
 
 from __future__ import annotations
 
-from ..tables import STATISTIC_FIELDS
-from . import figures
-from .catalogue import TABLES
-from .conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source, chapter_five
-from .document import Cell, Figure, Section, Table, text
-from .results import ResultSet
+from thesis_repro.report import figures
+from thesis_repro.report.catalogue import TABLES
+from thesis_repro.report.conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source, chapter_five
+from thesis_repro.report.document import Cell, Figure, Section, Table, text
+from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.reproduction.statistics import STATISTIC_FIELDS
 
 CORRECTED = "corrected"
 #: Statistics tables with a comparison of designs against engine speed.

@@ -17,6 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D
 
 plt.rcParams.update({"svg.fonttype": "none", "font.size": 9, "axes.grid": True, "grid.alpha": 0.3})
 
@@ -147,7 +148,6 @@ def _speed_series(axes, series: dict, published: dict | None, secondary: dict | 
 
 def _key(colour_of: dict, secondary: dict | None, published: bool) -> tuple[list, list]:
     """Legend handles: one colour per series label, then the line styles."""
-    from matplotlib.lines import Line2D
 
     handles = [Line2D([], [], color=colour, linewidth=2) for colour in colour_of.values()]
     names = list(colour_of)
@@ -347,7 +347,6 @@ def palette(count: int) -> list:
 def sweep_plot(curves: dict, points: dict, ylabel: str, *, log: bool = False) -> str:
     """Dense curves ``{label: (rpm, value)}`` with markers ``{label: {rpm: value}}`` of the
     same labels (e.g. the frequency-domain sweep and the RK4 runs); legend to the right."""
-    from matplotlib.lines import Line2D
 
     figure, axes = _axes(7.6, 3.6)
     colours = palette(len(curves))

@@ -9,19 +9,20 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..diff import Diff
-from ..runs import KINDS
-from ..spectral import band_bins, frequency_resolution_hz
-from .ablation import ablated_switches, ablation_speeds, baseline_diff, override_text, read_ablation
-from .chapter_two import FREE_END_RPM
-from .document import Cell, Section, Table, text
-from .evidence import kernel_speed, spread, window_artefacts
-from .model_tables import mass_table
-from ..diff import percent
-from .numeric_tables import FLAG_NAMES
-from .results import ResultSet
-from .settings import ReportSettings
-from .spectra import drift_ratio, largest_peak_near
+from thesis_repro.errors import TrackingError
+from thesis_repro.report.chapter_two import FREE_END_RPM
+from thesis_repro.report.document import Cell, Section, Table, text
+from thesis_repro.report.evidence import kernel_speed, spread, window_artefacts
+from thesis_repro.report.model_tables import mass_table
+from thesis_repro.report.numeric_tables import FLAG_NAMES
+from thesis_repro.report.spectrum_features import drift_ratio, largest_peak_near
+from thesis_repro.reproduction.diff import Diff, percent
+from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.reproduction.run_plan import KINDS
+from thesis_repro.spectral import band_bins, frequency_resolution_hz
+from thesis_repro.storage.tracking import Store, default_db_path
+from thesis_repro.studies.ablation import ablated_switches, ablation_speeds, baseline_diff, override_text, read_ablation
+from thesis_repro.studies.settings import ReportSettings
 
 NOT_COMPUTED = "not computed yet: run <code>snakemake -j2</code>"
 
@@ -94,7 +95,7 @@ class Findings:
         notes.insert(0, f"Each switch is turned alone, in the as-run configuration of the listed blocks, at "
                         f"{speeds} rev/min ({self.settings.source}); errors are relative, over the printed cells "
                         f"of those blocks at those speeds that a run reproduces (flagged cells excluded), computed "
-                        f"by thesis_repro.diff. “× k”: mean error with the switch off over the mean error as run.")
+                        f"by thesis_repro.reproduction.diff. “× k”: mean error with the switch off over the mean error as run.")
         if len(ablated) < len(self.settings.ablation_switches):
             notes.append("[*] not run: the workflow does not run every design of the group's blocks, or none of "
                          "the ablation speeds.")
@@ -119,7 +120,7 @@ class Findings:
         return Table("findings-windows", "Per-table run windows: what reproduces each printed block",
                      ["table", "block", "run", "as run (design and --set overrides by speed)", "mean", "max",
                       "as printed (the listing)", "mean", "max"], rows,
-                     notes=[f"From {self.plan.source} (resolved by thesis_repro.runs); errors from the diff summary, "
+                     notes=[f"From {self.plan.source} (resolved by thesis_repro.reproduction.run_plan); errors from the diff summary, "
                             f"as in thesis-repro diff."])
 
     # -- flagged cells -------------------------------------------------------------------------
@@ -228,14 +229,14 @@ class Findings:
                                                                          else "stable")])
         workflow = self._workflow_divergence()
         return [Table("findings-divergence", "The printed elastomer program", ["design", "rpm", "RK4 run"],
-                      printed_rows, notes=[f"thesis_repro.simulate at dt = 1 µs, thesis fidelity; amplitude limit "
+                      printed_rows, notes=[f"thesis_repro.solver.simulate at dt = 1 µs, thesis fidelity; amplitude limit "
                                            f"as configured. {workflow}"]),
                 Table("findings-stability", "Why: RK4 stability of the elastomer machine (linearised)",
                       ["design", "machine", "max |λ|·dt", "max Re λ·dt", "max |R(λ·dt)|", "verdict"],
                       stability_rows,
                       notes=["|R(z)| = |1 + z + z²/2 + z³/6 + z⁴/24| > 1 grows at every RK4 step (limit on the "
                              "imaginary axis |λ|·dt = 2.83); Re λ > 0 is a motion the machine itself amplifies. "
-                             "Eigenvalues of thesis_repro.linear (float64, real moments)."])]
+                             "Eigenvalues of thesis_repro.frequency.linear (float64, real moments)."])]
 
     def _workflow_divergence(self) -> str:
         diverged = [c for d in self.config["designs"] for rpm in self.config["speeds_rpm"]
@@ -343,7 +344,6 @@ class Findings:
 
 def tracked_runs(results_dir: Path) -> list[dict]:
     """The ``ok`` runs of the tracking store of ``results_dir`` (empty without a store)."""
-    from ..tracking import Store, TrackingError, default_db_path
 
     try:
         return Store(default_db_path(results_dir)).runs(status="ok")

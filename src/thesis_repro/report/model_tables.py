@@ -3,7 +3,7 @@
 Table 1 is the numbering of the state vector (``Y`` of the listing, Table 1 of the text);
 Table 2 the mass points: type, mass, non-crankshaft additions and weight, computed three ways:
 
-* ``code``: :func:`thesis_repro.model.build_crankshaft` with the listing's crank-web masses —
+* ``code``: :func:`thesis_repro.model.crankshaft.build_crankshaft` with the listing's crank-web masses —
   what the programs ran with (segment mass ``L·π·OD²/4·ρ``);
 * ``table2``: the same with the text's Table 2 crank-web masses;
 * ``text``: Table 2's own arithmetic — the text's Table 2 crank webs, and a shaft segment
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import build_crankshaft
+from thesis_repro.model.crankshaft import build_crankshaft
 
 
 def state_numbering(n_points: int) -> list[dict]:

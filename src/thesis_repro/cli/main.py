@@ -1,0 +1,52 @@
+"""The thesis-repro command line: one subcommand per task, each with --help.
+
+``simulate`` and ``designs`` (:mod:`thesis_repro.cli.cases`), ``stats`` and ``diff``
+(:mod:`thesis_repro.cli.results`), ``runs`` (:mod:`thesis_repro.cli.runs`), ``report``
+(:mod:`thesis_repro.cli.report`). A configuration problem ends with exit status 2 and one
+line naming the field; a diverged case with exit status 3; never with a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from thesis_repro.cli import cases, report, results, runs
+from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError
+
+EXIT_CONFIG = 2
+EXIT_DIVERGED = 3
+
+
+def _add_config_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", type=Path, default=None, metavar="FILE",
+                        help="a workflow configuration merged over the shipped defaults, as snakemake "
+                             "--configfile does (default: the shipped config/config.yaml)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``thesis-repro``."""
+    parser = argparse.ArgumentParser(prog="thesis-repro", description="The thesis-repro command line: reproduces "
+                                     "W. S. Pope (1997), crankshaft bending vibration absorbers.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for module in (cases, results, runs, report):
+        module.add_commands(commands, _add_config_argument)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``thesis-repro`` console script and of ``python -m thesis_repro``."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except (ConfigError, PublishedTableError, TrackingError) as error:
+        print(f"thesis-repro: error: {error}", file=sys.stderr)
+        return EXIT_CONFIG
+    except DivergenceError as error:
+        print(f"thesis-repro: diverged: {error}; no output written", file=sys.stderr)
+        return EXIT_DIVERGED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,32 @@
+"""``thesis-repro report``: build the HTML report from a results directory."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from thesis_repro.config.loader import load_config
+from thesis_repro.report.build import DEFAULT_OUTPUT, build_report
+
+
+def command_report(args: argparse.Namespace) -> int:
+    """``thesis-repro report``: build the HTML report from a results directory."""
+    config = load_config(args.config)
+    results = args.results
+    if results is None:  # the config's results_dir, relative to the working directory (as thesis-repro diff)
+        results = Path(config.get("results_dir", "results"))
+    path = build_report(config, results, args.output)
+    print(f"wrote {path}")
+    return 0
+
+
+def add_commands(commands, add_config_argument) -> None:
+    """Register ``thesis-repro report`` on the command-line parser."""
+    report = commands.add_parser("report", help="build the HTML report (reports/index.html)",
+                                 description="Build the self-contained HTML report of the thesis reproduction "
+                                             "from a results directory written by snakemake.")
+    report.add_argument("--results", type=Path, help="results directory (default: the config's results_dir)")
+    report.add_argument("-o", "--output", type=Path, default=DEFAULT_OUTPUT,
+                        help=f"output HTML file (default: {DEFAULT_OUTPUT})")
+    add_config_argument(report)
+    report.set_defaults(handler=command_report)

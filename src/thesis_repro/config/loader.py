@@ -1,0 +1,276 @@
+"""Loading and validating the configuration, before any simulation starts.
+
+The package ships a complete default configuration (``thesis_repro/defaults/``, which a
+checkout also shows as ``config/``): the workflow settings ``config.yaml``, the model
+``model.yaml``, the fidelities ``fidelities.yaml``, the designs ``designs.yaml``, the
+studies' settings ``report.yaml`` and the published tables ``published/``. A user's
+configuration file is merged over the defaults exactly as ``snakemake --configfile`` does
+(:func:`load_config`, :func:`load_workflow_config`: one loader for both). The data files a
+user names (``model_file``, ``fidelities_file``, ``designs_file``) are relative to the
+working directory; a user's ``designs_file`` adds designs to the built-in ones.
+
+Each file is validated against its JSON schema (``thesis_repro/config/schemas/``, the
+designs against the parameter tables of the absorber types); every error names the file,
+the entry and the field.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import math
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from thesis_repro.errors import ConfigError
+from thesis_repro.model.absorbers.registry import absorber_types
+
+#: The shipped default configuration (package data).
+DEFAULTS_DIR = Path(str(importlib.resources.files("thesis_repro") / "defaults"))
+SCHEMA_DIR = Path(str(importlib.resources.files("thesis_repro") / "config" / "schemas"))
+DEFAULT_CONFIG = DEFAULTS_DIR / "config.yaml"
+#: The default data files, by the key that names another file in a user's configuration.
+DEFAULT_DATA_FILES = {"model": DEFAULTS_DIR / "model.yaml", "fidelities": DEFAULTS_DIR / "fidelities.yaml",
+                      "designs": DEFAULTS_DIR / "designs.yaml"}
+
+
+def read_yaml(path: Path) -> object:
+    """Parse a YAML file; a missing file or a syntax error raises :class:`ConfigError`."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: configuration file not found")
+    try:
+        with path.open() as handle:
+            return yaml.safe_load(handle)
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{path}: YAML syntax error: {error}") from None
+
+
+def absorber_switches() -> dict:
+    """Every absorber type's own switches, ``name -> Switch`` (names are unique across types)."""
+    switches: dict = {}
+    for kind, module in sorted(absorber_types().items()):
+        for name, switch in module.SWITCHES.items():
+            if name in switches:
+                raise ConfigError(f"absorber type {kind!r}: switch {name!r} is already declared by another type")
+            switches[name] = switch
+    return switches
+
+
+def fidelity_schema() -> dict:
+    """The fidelities schema with the absorber types' switches added to its switch section."""
+    schema = read_yaml(SCHEMA_DIR / "fidelities.schema.yaml")
+    section = schema["additionalProperties"]["properties"]["switches"]
+    for name, switch in absorber_switches().items():
+        section["properties"][name] = switch.schema()
+        section["required"].append(name)
+    return schema
+
+
+def _schema(name: str) -> dict:
+    return fidelity_schema() if name == "fidelities" else read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
+
+
+def with_absorber_switch_defaults(fidelities: object) -> object:
+    """The fidelities with each absorber switch they do not set taken from its type's value for
+    that fidelity (``thesis`` or ``corrected``; another fidelity must set every switch)."""
+    if not isinstance(fidelities, dict):
+        return fidelities
+    filled = {}
+    for name, fidelity in fidelities.items():
+        if isinstance(fidelity, dict) and isinstance(fidelity.get("switches"), dict):
+            defaults = {key: switch.default(name) for key, switch in absorber_switches().items()
+                        if key not in fidelity["switches"] and switch.default(name) is not None}
+            fidelity = {**fidelity, "switches": {**fidelity["switches"], **defaults}}
+        filled[name] = fidelity
+    return filled
+
+
+def _field_path(parts) -> str:
+    return ".".join(str(p) for p in parts) or "(top level)"
+
+
+def validate_against_schema(document: object, schema_name: str, source: str) -> None:
+    """Validate ``document`` with ``workflow/schemas/<schema_name>.schema.yaml``.
+
+    Raises :class:`ConfigError` listing every violation as ``source: field: message``.
+    """
+    validator = jsonschema.Draft202012Validator(_schema(schema_name))
+    errors = sorted(validator.iter_errors(document), key=lambda e: list(map(str, e.absolute_path)))
+    if errors:
+        lines = [f"{source}: {_field_path(e.absolute_path)}: {e.message}" for e in errors]
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
+
+
+def validate_design(name: str, design: object, source: str) -> None:
+    """Check one design entry against its absorber type's parameter table."""
+    where = f"{source}: design {name!r}"
+    if not isinstance(design, dict):
+        raise ConfigError(f"{where}: must be a mapping with a 'type' and its parameters")
+    kind = design.get("type")
+    types = absorber_types()
+    if kind not in types:
+        raise ConfigError(f"{where}: field 'type': {kind!r} is not an absorber type; "
+                          f"allowed: {', '.join(sorted(types))}")
+    parameters = types[kind].PARAMETERS
+    allowed = set(parameters) | {"type", "title", "description"}
+    for key in design:
+        if key not in allowed:
+            raise ConfigError(f"{where}: field {key!r} is not a parameter of type {kind!r}; "
+                              f"allowed: {', '.join(sorted(allowed))}")
+    for key, spec in parameters.items():
+        if key not in design:
+            if spec.required:
+                raise ConfigError(f"{where}: required field {key!r} ({spec.unit}: {spec.description}) is missing")
+            continue
+        value = design[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ConfigError(f"{where}: field {key!r}: {value!r} is not a finite number ({spec.unit})")
+        if spec.minimum is not None:
+            bad = value <= spec.minimum if spec.exclusive_minimum else value < spec.minimum
+            if bad:
+                relation = ">" if spec.exclusive_minimum else ">="
+                raise ConfigError(f"{where}: field {key!r}: {value!r} must be {relation} {spec.minimum} ({spec.unit})")
+    checker = getattr(types[kind], "check_geometry", None)
+    if checker is not None:
+        problem = checker(design)
+        if problem:
+            raise ConfigError(f"{where}: {problem}")
+
+
+def merge_config(base: dict, update: dict) -> dict:
+    """``update`` merged into a copy of ``base``, nested mappings key by key (as Snakemake
+    merges ``--configfile`` and ``--config`` into its ``config``)."""
+    merged = dict(base)
+    for key, value in update.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = merge_config(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def _data_files(config: dict, key: str) -> list[Path]:
+    """The files of one data key: the shipped default, replaced (model, fidelities) or
+    extended (designs) by the ``{key}_file`` a user names, relative to the working directory."""
+    named = config.get(f"{key}_file")
+    if named is None:
+        return [DEFAULT_DATA_FILES[key]]
+    user = [Path(p) for p in ([named] if isinstance(named, str) else named)]
+    return [DEFAULT_DATA_FILES[key], *user] if key == "designs" else user
+
+
+def _read_designs(files: list[Path]) -> dict:
+    """The designs of every designs file, later files adding to (or overriding) earlier ones."""
+    designs: dict = {}
+    for path in files:
+        entries = read_yaml(path)
+        if not isinstance(entries, dict) or not entries:
+            raise ConfigError(f"{path}: must be a non-empty mapping of design entries")
+        for name, design in entries.items():
+            validate_design(name, design, str(path))
+        designs.update(entries)
+    return designs
+
+
+def load_config(path: Path | str | None = None, overrides: dict | None = None) -> dict:
+    """Load and validate the workflow configuration and the data files it names.
+
+    The shipped defaults (:data:`DEFAULT_CONFIG`), then the user's file ``path`` (if any),
+    then ``overrides`` (top-level workflow keys, as Snakemake's ``config`` gives them) are
+    merged with :func:`merge_config`. Returns a dict with the workflow keys plus ``model``,
+    ``fidelity_table`` and ``design_table`` (the parsed data files) and ``sources`` (their
+    paths; ``designs`` lists every designs file).
+    """
+    config = read_yaml(DEFAULT_CONFIG)
+    source = f"{DEFAULT_CONFIG}"
+    if path is not None:
+        user = read_yaml(Path(path))
+        if not isinstance(user, dict):
+            raise ConfigError(f"{path}: must be a mapping of workflow settings")
+        config = merge_config(config, user)
+        source = str(path)
+    if overrides:
+        config = merge_config(config, overrides)
+        source = "the workflow configuration (config/config.yaml, --configfile, --config)" if path is None else source
+    validate_against_schema(config, "config", source)
+    sources = {key: _data_files(config, key) for key in ("model", "fidelities", "designs")}
+    model_file, fidelities_file = sources["model"][-1], sources["fidelities"][-1]
+    model = read_yaml(model_file)
+    validate_against_schema(model, "model", str(model_file))
+    _check_model_points(model, str(model_file))
+    fidelities = with_absorber_switch_defaults(read_yaml(fidelities_file))
+    validate_against_schema(fidelities, "fidelities", str(fidelities_file))
+    designs = _read_designs(sources["designs"])
+    for name, fidelity in fidelities.items():
+        _check_fidelity(name, fidelity, model, str(fidelities_file))
+    for name in config["designs"]:
+        if name not in designs:
+            raise ConfigError(f"{source}: designs: {name!r} is not defined in "
+                              f"{', '.join(map(str, sources['designs']))}; allowed: {', '.join(sorted(designs))}")
+    for name in config["fidelities"]:
+        if name not in fidelities:
+            raise ConfigError(f"{source}: fidelities: {name!r} is not defined in {fidelities_file}; "
+                              f"allowed: {', '.join(sorted(fidelities))}")
+    return {**config, "model": model, "fidelity_table": fidelities, "design_table": designs,
+            "sources": {"model": str(model_file), "fidelities": str(fidelities_file),
+                        "designs": [str(p) for p in sources["designs"]]}}
+
+
+def _model_point_lists(model: dict):
+    """(field path, point list) of every list of mass points in a model config."""
+    for scheme in ("code", "table2"):
+        for i, entry in enumerate(model["crank_web_masses"][scheme]):
+            yield f"crank_web_masses.{scheme}.{i}.points", entry["points"]
+    yield "piston_mass_addition.points", model["piston_mass_addition"]["points"]
+    for i, entry in enumerate(model["crank_web_inertia"]):
+        yield f"crank_web_inertia.{i}.points", entry["points"]
+    yield "bearings.points", model["bearings"]["points"]
+    for i, entry in enumerate(model.get("static_loads", [])):
+        yield f"static_loads.{i}.point", [entry["point"]]
+    for scheme, entries in model["excitation"]["firing"].items():
+        for i, entry in enumerate(entries):
+            yield f"excitation.firing.{scheme}.{i}.point", [entry["point"]]
+
+
+def load_workflow_config(snakemake_config: dict) -> dict:
+    """The configuration as the Snakemake workflow sees it: the shipped defaults with
+    Snakemake's ``config`` (``config/config.yaml``, ``--configfile``, ``--config``) merged
+    on top, then validated like :func:`load_config`."""
+    return load_config(None, overrides=snakemake_config)
+
+
+def _check_model_points(model: dict, source: str) -> None:
+    """Every mass point named in the model must exist (1 … shaft.n_points)."""
+    n = model["shaft"]["n_points"]
+    for field, points in _model_point_lists(model):
+        for point in points:
+            if point > n:
+                raise ConfigError(f"{source}: {field}: point {point} does not exist; allowed: 1 to {n} "
+                                  f"(shaft.n_points)")
+
+
+def _check_fidelity(name: str, fidelity: dict, model: dict, source: str) -> None:
+    """Cross-field checks that a schema cannot express."""
+    solver = fidelity["solver"]
+    where = f"{source}: {name}.solver"
+    if solver["sample_offset"] >= solver["sample_every"]:
+        raise ConfigError(f"{where}: sample_offset ({solver['sample_offset']}) must be smaller than "
+                          f"sample_every ({solver['sample_every']})")
+    scheme = fidelity["switches"]["firing"]
+    if scheme not in model["excitation"]["firing"]:
+        raise ConfigError(f"{source}: {name}.switches.firing: {scheme!r}; allowed: "
+                          f"{', '.join(sorted(model['excitation']['firing']))}")
+
+
+
+
+
+
+
+
+
+
+
+

@@ -1,0 +1,103 @@
+"""Damped modes of a linear model: natural frequencies, damping ratios and mode shapes.
+
+With x = (q, u), the linear model M q'' + C q' + K q = 0 (:mod:`thesis_repro.frequency.linear`) is
+x' = A x with the state matrix
+
+    A = [[0, I], [−M⁻¹K, −M⁻¹C]].
+
+Each complex-conjugate pair of eigenvalues λ = −ζ ω_n ± i ω_n √(1 − ζ²) is one damped mode:
+undamped natural frequency ω_n = |λ|, damping ratio ζ = −Re λ / |λ|, damped frequency
+ω_d = Im λ; its mode shape is the position part of the eigenvector. Real eigenvalues are
+non-oscillating (overdamped) motions, e.g. a roller slipping in its fluid. The general
+(non-proportional) damping of the crankshaft — bearing dampers, inter-point dampers, an
+absorber's damper — is why the state-space form is used instead of K φ = ω² M φ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from thesis_repro.frequency.linear import LinearModel
+
+#: An eigenvalue with |Im λ| ≤ this × |λ| counts as real (non-oscillating).
+REAL_EIGENVALUE_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class Modes:
+    """The damped modes of a linear model, in increasing damped frequency.
+
+    Attributes:
+        eigenvalues: (n_modes,) λ with Im λ > 0 [1/s].
+        frequency_hz: damped natural frequency Im λ / 2π [Hz].
+        natural_frequency_hz: undamped natural frequency |λ| / 2π [Hz].
+        damping_ratio: ζ = −Re λ / |λ| [-].
+        shapes: (n_dof, n_modes) complex position part of each eigenvector, scaled so that
+            its largest component is 1 (real): displacements [in], rotations [rad] per unit.
+        real_eigenvalues: eigenvalues of the non-oscillating motions, ascending [1/s].
+        dof_names: names of the rows of ``shapes``.
+    """
+
+    eigenvalues: np.ndarray
+    frequency_hz: np.ndarray
+    natural_frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    shapes: np.ndarray
+    real_eigenvalues: np.ndarray
+    dof_names: tuple[str, ...]
+
+    def decay_factor(self, time_s: float) -> float:
+        """exp(−σ_min t): how far the slowest free motion (oscillating or not, σ = −Re λ
+        [1/s]) has decayed after ``time_s`` [s] — a bound on a start-up transient."""
+        rates = np.concatenate([-self.eigenvalues.real, -self.real_eigenvalues])
+        return float(np.exp(-np.min(rates) * time_s))
+
+    def in_band(self, low_hz: float, high_hz: float) -> np.ndarray:
+        """Indices of the modes whose damped frequency lies in [low_hz, high_hz] (Hz)."""
+        return np.flatnonzero((self.frequency_hz >= low_hz) & (self.frequency_hz <= high_hz))
+
+
+def state_matrix(model: LinearModel) -> np.ndarray:
+    """A = [[0, I], [−M⁻¹K, −M⁻¹C]] (2 n_dof × 2 n_dof) of x = (q, u); entries in 1/s, 1/s²."""
+    n = model.n_dof
+    lower = -np.hstack([model.stiffness, model.damping]) / model.mass[:, None]
+    upper = np.hstack([np.zeros((n, n)), np.eye(n)])
+    return np.vstack([upper, lower])
+
+
+def eigensystem(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues λ [1/s] and right eigenvectors (columns) of the state matrix.
+
+    Raises ``ValueError`` if the model has a zero eigenvalue (an unconstrained rigid-body
+    motion), for which neither natural frequencies nor a static response exist.
+    """
+    eigenvalues, vectors = scipy.linalg.eig(state_matrix(model))
+    scale = np.max(np.abs(eigenvalues))
+    if np.min(np.abs(eigenvalues)) <= 1e-12 * scale:
+        raise ValueError("model: the state matrix has a zero eigenvalue (a rigid-body motion with no "
+                         "spring to ground); add bearings or a ground stiffness")
+    return eigenvalues, vectors
+
+
+def modes(model: LinearModel) -> Modes:
+    """Damped natural frequencies [Hz], damping ratios and mode shapes of ``model``."""
+    eigenvalues, vectors = eigensystem(model)
+    magnitude = np.abs(eigenvalues)
+    real = np.abs(eigenvalues.imag) <= REAL_EIGENVALUE_TOLERANCE * magnitude
+    oscillating = np.flatnonzero(~real & (eigenvalues.imag > 0))
+    oscillating = oscillating[np.argsort(eigenvalues[oscillating].imag)]
+    lam = eigenvalues[oscillating]
+    shapes = vectors[: model.n_dof, oscillating]
+    largest = shapes[np.argmax(np.abs(shapes), axis=0), np.arange(shapes.shape[1])]
+    return Modes(
+        eigenvalues=lam,
+        frequency_hz=lam.imag / (2 * np.pi),
+        natural_frequency_hz=np.abs(lam) / (2 * np.pi),
+        damping_ratio=-lam.real / np.abs(lam),
+        shapes=shapes / largest,
+        real_eigenvalues=np.sort(eigenvalues[real].real),
+        dof_names=model.dof_names,
+    )

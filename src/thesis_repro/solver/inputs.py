@@ -1,0 +1,110 @@
+"""The kernel's inputs of one case, built from its effective configuration.
+
+The output window:
+
+* ``after_skip`` (thesis): the first ``n_samples`` samples whose listing time T exceeds
+  ``t_skip``, samples every ``sample_every`` steps counted from step ``sample_offset``;
+  the run ends at T9 = revolutions / (rpm/60) or after the last sample, whichever is first.
+* ``before_end`` (corrected): the last ``n_samples`` samples at or before
+  t = revolutions / (rpm/60).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from thesis_repro.model.absorbers.base import Assembly
+from thesis_repro.model.absorbers.registry import assemble
+from thesis_repro.model.crankshaft import build_crankshaft
+from thesis_repro.model.excitation import ForceParameters, firing_phases, force_parameters
+from thesis_repro.solver import kernel
+
+
+def run_end_time(case: dict) -> float:
+    """End of the run, T9 = revolutions / (rpm / 60) [s] (the listing's ``T9``)."""
+    return case["solver"]["revolutions"] / (case["rpm"] / 60.0)
+
+
+def window_steps(case: dict) -> tuple[int, int]:
+    """(first_sample_step, max_steps) of the case's output window."""
+    solver = case["solver"]
+    every, offset, count = solver["sample_every"], solver["sample_offset"], solver["n_samples"]
+    end_steps = int(math.floor(run_end_time(case) / solver["dt"] + 1e-9))
+    if solver["window"] == "before_end":
+        last = ((end_steps - offset) // every) * every + offset
+        first = last - (count - 1) * every
+        if first < 1:
+            raise ValueError(f"solver.window before_end: {count} samples every {every} steps do not fit "
+                             f"in {end_steps} steps ({solver['revolutions']} revolutions at {case['rpm']} rev/min)")
+        return first, last
+    # after_skip: the drifting time T runs slower than real time; allow for it generously.
+    return 0, 2 * end_steps + 10 * every
+
+
+class KernelInputs(NamedTuple):
+    """Everything :func:`thesis_repro.solver.kernel.integrate` needs for one case, in the working
+    dtype (float32 for the thesis fidelity, float64 otherwise) unless noted.
+
+    The same arrays feed the RK4 kernel and the linear model
+    (:func:`thesis_repro.frequency.linear.from_kernel_inputs`).
+    """
+
+    q: np.ndarray               # (n_dof,) initial positions: displacements [in], rotations [rad]
+    u: np.ndarray               # (n_dof,) initial rates [in/s, rad/s]
+    chain: np.ndarray           # (CHAIN_ROWS, n) chain matrix (rows: thesis_repro.solver.kernel)
+    dof_inertia: np.ndarray     # (n_dof,) mass [lbf·s²/in] or rotary inertia [lbf·in·s²] per DOF
+    couplings: np.ndarray       # (n_couplings, 4) int64: kind, dof_a, dof_b, dof_c
+    coef: np.ndarray            # (n_couplings, 4) coupling coefficients (units per kind)
+    force_params: ForceParameters  # the Force subroutine's constants
+    piston_points: np.ndarray   # (n_pistons,) int64, 0-based chain points loaded by a piston
+    phases: np.ndarray          # (n_pistons,) firing phase of each piston [rad]
+    settings: kernel.Settings   # integration settings (s, in, rev/min)
+    options: kernel.Options     # integer options and switches
+    dt_exact: float             # RK4 step [s], float64 (exact clock without time_drift)
+    t_start_exact: float        # start time [s], float64
+
+
+def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
+    """The kernel inputs of a case and the absorber assembly they were built from."""
+    switches, solver = case["switches"], case["solver"]
+    dtype = np.float32 if switches["float32"] else np.float64
+    f = np.dtype(dtype).type
+    listing_pi = switches["listing_pi"]
+    model = build_crankshaft(case["model"], dtype, listing_pi=listing_pi,
+                             crank_web_masses=switches["crank_web_masses"])
+    assembly = assemble(model, case["absorber"], switches, case["rpm"])
+    chain = assembly.chain
+    n = chain.n_points
+    extra_inertia = np.asarray(assembly.extra_inertia, dtype=dtype)
+    dof_inertia = np.concatenate([chain.mass, chain.inertia, extra_inertia]).astype(dtype)
+    force_params = force_parameters(case["model"]["excitation"], dtype, listing_pi=listing_pi)
+    piston_points, phases = firing_phases(case["model"]["excitation"], switches["firing"], force_params.pi)
+    couplings = assembly.couplings
+    coupling_index = np.array([(c.kind, c.dof_a, c.dof_b, c.dof_c) for c in couplings],
+                              dtype=np.int64).reshape(-1, 4)
+    coef = np.zeros((len(couplings), 4), dtype=dtype)
+    for row, c in enumerate(couplings):
+        coef[row, :len(c.coefficients)] = [dtype(v) for v in c.coefficients]
+    first_step, max_steps = window_steps(case)
+    settings = kernel.Settings(
+        f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
+        f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
+        f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
+        f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
+    )
+    options = kernel.Options(
+        int(solver["sample_every"]), int(solver["sample_offset"]), int(first_step),
+        int(solver["n_samples"]), int(max_steps), bool(switches["integer_moments"]),
+        bool(switches["time_drift"]), bool(switches["first_stage_zero_force"]),
+    )
+    n_dof = 2 * n + extra_inertia.shape[0]
+    return KernelInputs(
+        q=np.zeros(n_dof, dtype=dtype), u=np.zeros(n_dof, dtype=dtype), chain=kernel.chain_matrix(chain),
+        dof_inertia=dof_inertia,
+        couplings=coupling_index, coef=coef, force_params=force_params,
+        piston_points=piston_points, phases=phases, settings=settings, options=options,
+        dt_exact=float(solver["dt"]), t_start_exact=float(solver["t_start"]),
+    ), assembly

@@ -1,0 +1,48 @@
+"""Where every result lives, relative to the results directory (``results/`` by default).
+
+* ``runs/{fidelity}/{design}/{rpm}.nc`` and ``.json``: a case file and its run record;
+  ``runs/{fidelity}/{design}/{variant}/{rpm}.nc``: a variant run of the published tables;
+* ``tables/{fidelity}/{design}.csv|.peaks.csv|.nc``: the band statistics of a design.
+
+Every module that names a results path takes it from here.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+#: The diff against the published tables, relative to the results directory (Markdown, JSON).
+DIFF_MARKDOWN = "diff.md"
+DIFF_JSON = "diff.json"
+
+
+def record_path(netcdf_path: Path | str) -> Path:
+    """The run record beside a case file: ``…/{rpm}.nc`` → ``…/{rpm}.json``."""
+    return Path(netcdf_path).with_suffix(".json")
+
+
+def netcdf_path(record: Path | str) -> Path:
+    """The case file a run record describes: ``…/{rpm}.json`` → ``…/{rpm}.nc``."""
+    return Path(record).with_suffix(".nc")
+
+
+def rpm_label(rpm: float) -> str:
+    """File-name label of a speed: ``1500`` for 1500.0, ``1500.5`` otherwise."""
+    return str(int(rpm)) if float(rpm).is_integer() else repr(float(rpm))
+
+
+def run_file(fidelity: str, design: str, rpm: float, variant: str | None = None) -> str:
+    """Path of a case's NetCDF file relative to the results directory.
+
+    ``runs/{fidelity}/{design}/{rpm}.nc`` for a plain workflow run, and
+    ``runs/{fidelity}/{design}/{variant}/{rpm}.nc`` for a variant; ``rpm`` in rev/min,
+    labelled by :func:`thesis_repro.storage.layout.rpm_label`.
+    """
+    middle = f"{design}/{variant}" if variant else design
+    return f"runs/{fidelity}/{middle}/{rpm_label(rpm)}.nc"
+
+
+def design_table_paths(directory: Path | str, design: str) -> tuple[Path, Path, Path]:
+    """(rows CSV, peaks CSV, NetCDF) of ``design``'s table in ``directory``."""
+    directory = Path(directory)
+    return directory / f"{design}.csv", directory / f"{design}.peaks.csv", directory / f"{design}.nc"

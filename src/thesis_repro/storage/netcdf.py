@@ -1,0 +1,128 @@
+"""NetCDF output of a case: the time series, CF-style attributes and full provenance.
+
+Layout of ``results/runs/{fidelity}/{design}/{rpm}.nc``:
+
+* dimensions ``time`` (samples) and ``point`` (mass points 1…n), and ``absorber_dof``
+  when the absorber adds rotational DOFs;
+* coordinates ``time`` (true time t = step × dt, s), ``point``, ``step``;
+* data variables ``displacement`` (in) and ``rotation`` (rad) of every point,
+  ``listing_time`` (the program's T, s, which drifts in float32), and
+  ``absorber_rotation`` (rad) for extra DOFs;
+* global attributes: design, rpm, fidelity, every switch and solver setting, the design
+  parameters, the effective configuration (JSON) and its SHA-256, code version, package
+  versions, host, wall time and µs per RK4 step.
+
+Files are written atomically (temporary file in the same folder, then rename).
+
+Beside each case file the workflow keeps a *run record* ``{rpm}.json`` (:func:`write_run_record`):
+the case's status (``ok``, ``window_incomplete`` or ``diverged``), its config hash, and for a
+diverged case the error, step and time. A diverged case has a record but no NetCDF file:
+the printed elastomer program diverges, and that is a result the tables and the report show.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from thesis_repro.config.case import config_hash
+from thesis_repro.solver.simulate import SimulationResult
+from thesis_repro.storage.provenance import code_version, host, package_versions
+
+FORMAT_VERSION = "1"
+
+
+def _attr(value):
+    """netCDF attributes cannot be booleans or None: store those as int / text."""
+    if isinstance(value, bool):
+        return int(value)
+    if value is None:
+        return "none"
+    if isinstance(value, (int, float, str, np.integer, np.floating)):
+        return value
+    return json.dumps(value)
+
+
+def result_dataset(result: SimulationResult, case: dict) -> xr.Dataset:
+    """An :class:`xarray.Dataset` of one case with CF-style attributes and provenance."""
+    n = result.n_points
+    points = np.arange(1, n + 1, dtype=np.int32)
+    data_vars = {
+        "displacement": (("time", "point"), result.displacement, {
+            "units": "in", "long_name": "vertical displacement of the mass point"}),
+        "rotation": (("time", "point"), result.rotation, {
+            "units": "rad", "long_name": "rotation (slope) of the mass point"}),
+        "listing_time": (("time",), result.listing_time, {
+            "units": "s", "long_name": "time variable T of the program at the sample",
+            "comment": "accumulated as T = T + D1*.5 in the working precision; in float32 it runs at "
+                       "0.953674 x real time for 0.5 s <= T < 8 s (time_drift switch)"}),
+    }
+    coords = {
+        "time": ("time", result.true_time, {"units": "s", "long_name": "time since start, t = step * dt",
+                                            "standard_name": "time"}),
+        "point": ("point", points, {"long_name": "mass point number (1 = pulley end)", "units": "1"}),
+        "step": ("time", result.step, {"long_name": "RK4 step number of the sample", "units": "1"}),
+    }
+    if result.extra_dof_names:
+        data_vars["absorber_rotation"] = (("time", "absorber_dof"), result.positions[:, 2 * n:], {
+            "units": "rad", "long_name": "rotation of the absorber's extra degrees of freedom"})
+        coords["absorber_dof"] = ("absorber_dof", list(result.extra_dof_names))
+    attrs = {
+        "title": f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
+                 f"{case['fidelity']} fidelity",
+        "Conventions": "CF-1.8",
+        "format_version": FORMAT_VERSION,
+        "design": case["design"],
+        "design_type": case["absorber"]["type"],
+        "rpm": float(case["rpm"]),
+        "rpm_units": "rev/min",
+        "fidelity": case["fidelity"],
+        "status": result.status,
+        "n_steps": result.n_steps,
+        "wall_time_s": result.wall_time_s,
+        "us_per_step": result.us_per_step,
+        "config_hash": config_hash(case),
+        "config_json": json.dumps(case, sort_keys=True),
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "source": "W. S. Pope (1997), Appendix A listings; see docs/fidelity-switches.md",
+    }
+    attrs.update({f"switch_{k}": _attr(v) for k, v in case["switches"].items()})
+    attrs.update({f"solver_{k}": _attr(v) for k, v in case["solver"].items()})
+    attrs.update({f"design_{k}": _attr(v) for k, v in case["absorber"].items() if k not in ("title", "description")})
+    attrs.update({f"code_{k}": _attr(v) for k, v in code_version().items()})
+    attrs.update({f"version_{k}": v for k, v in package_versions().items()})
+    attrs.update({f"host_{k}": _attr(v) for k, v in host().items()})
+    return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
+
+
+
+
+
+
+
+
+
+
+
+
+def write_atomic(dataset: xr.Dataset, path: Path | str) -> Path:
+    """Write ``dataset`` to ``path`` via a temporary file and a rename.
+
+    A killed or failed write leaves at most a ``.tmp`` file, never a file at ``path``
+    that looks complete.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        dataset.to_netcdf(temporary, engine="netcdf4")
+        os.replace(temporary, path)
+    finally:
+        if temporary.exists():
+            temporary.unlink()
+    return path

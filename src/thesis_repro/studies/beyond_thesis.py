@@ -1,0 +1,170 @@
+"""Data of the report's sections beyond the thesis, as NetCDF files under
+``results/beyond/`` written by the workflow (``workflow/rules/report.smk``).
+
+* :func:`modes_dataset` — damped natural frequencies [Hz], damping ratios and displacement
+  mode shapes of each design at one speed (:mod:`thesis_repro.frequency.modal`);
+* :func:`campbell_dataset` — natural frequencies against speed with the critical speeds
+  (:mod:`thesis_repro.frequency.campbell`);
+* :func:`agreement_dataset` — band statistics of the workflow's corrected RK4 runs against
+  the exact periodic steady state (:mod:`thesis_repro.frequency.steady_state`);
+* :func:`thesis_repro.frequency.steady_state.sweep` — the dense sweep of one design (written as is);
+* :func:`tuning_dataset` — the tuned absorber of one design for each speed range, with the
+  free end's objective and the RK4 check of the winner (:mod:`thesis_repro.frequency.tuning`).
+
+All of it is the corrected fidelity's linear machine (float64, exact time, real moments).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_speeds, engine_orders
+from thesis_repro.frequency.linear import linear_model
+from thesis_repro.frequency.modal import modes
+from thesis_repro.frequency.steady_state import steady_state
+from thesis_repro.frequency.tuning import band_energy, speed_grid, tune, verify
+from thesis_repro.model.absorbers.registry import absorber_type
+from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, read_rows
+from thesis_repro.spectral import THESIS_POINTS
+from thesis_repro.storage.layout import design_table_paths, run_file
+
+#: The design the tuned absorbers are compared with.
+BASELINE_DESIGN = "free_end"
+
+
+def _designs(config: dict, designs) -> list[str]:
+    designs = list(designs)
+    unknown = [d for d in designs if d not in config["design_table"]]
+    if not designs or unknown:
+        raise ValueError(f"designs: need designs of the designs file; unknown: {', '.join(unknown) or 'none given'}")
+    return designs
+
+
+def real_shapes(shapes: np.ndarray, n_points: int) -> np.ndarray:
+    """Displacement parts (first ``n_points`` rows) of complex mode shapes, each rotated to
+    be real at its largest displacement and scaled to 1 there: (n_points, n_modes)."""
+    y = shapes[:n_points]
+    largest = y[np.argmax(np.abs(y), axis=0), np.arange(y.shape[1])]
+    return np.real(y / largest)
+
+
+def modes_dataset(config: dict, designs, rpm: float, n_modes: int) -> xr.Dataset:
+    """Lowest ``n_modes`` damped modes of each design at ``rpm`` [rev/min]: ``frequency_hz``,
+    ``natural_frequency_hz`` [Hz], ``damping_ratio`` [-] (design, mode) and ``shape``
+    (design, mode, point) [normalised displacement] of the chain points 1…19."""
+    designs = _designs(config, designs)
+    n_points = int(config["model"]["shaft"]["n_points"])
+    values = {name: np.full((len(designs), n_modes), np.nan)
+              for name in ("frequency_hz", "natural_frequency_hz", "damping_ratio")}
+    shape = np.full((len(designs), n_modes, n_points), np.nan)
+    for i, design in enumerate(designs):
+        found = modes(linear_model(case_config(config, design, float(rpm), LINEAR_FIDELITY)))
+        count = min(n_modes, found.frequency_hz.size)
+        values["frequency_hz"][i, :count] = found.frequency_hz[:count]
+        values["natural_frequency_hz"][i, :count] = found.natural_frequency_hz[:count]
+        values["damping_ratio"][i, :count] = found.damping_ratio[:count]
+        shape[i, :count] = real_shapes(found.shapes[:, :count], n_points).T
+    units = {"frequency_hz": "Hz", "natural_frequency_hz": "Hz", "damping_ratio": "1"}
+    return xr.Dataset(
+        {**{name: (("design", "mode"), array, {"units": units[name]}) for name, array in values.items()},
+         "shape": (("design", "mode", "point"), shape, {"units": "1", "long_name": "displacement mode shape, "
+                                                                                  "largest component 1"})},
+        coords={"design": designs, "mode": np.arange(1, n_modes + 1), "point": np.arange(1, n_points + 1)},
+        attrs={"rpm": float(rpm), "fidelity": LINEAR_FIDELITY})
+
+
+def campbell_dataset(config: dict, designs, rpms, n_modes: int) -> xr.Dataset:
+    """Campbell diagram of each design over ``rpms`` [rev/min]: ``frequency_hz``,
+    ``damping_ratio`` (design, rpm, mode), the order lines ``order_frequency_hz`` (rpm,
+    order), and the critical speeds along ``critical`` (design, order, mode, rpm, Hz, ζ)."""
+    designs = _designs(config, designs)
+    rpms = np.asarray(rpms, dtype=np.float64)
+    orders = engine_orders(550.0, float(rpms[-1]))
+    tables = [campbell(config, design, rpms, n_modes=n_modes, orders=orders) for design in designs]
+    found = [(design, c) for design in designs
+             for c in critical_speeds(config, design, (float(rpms[0]), float(rpms[-1])), orders=orders,
+                                      n_modes=n_modes)]
+    critical = {"critical_design": np.array([d for d, _ in found], dtype=object),
+                **{f"critical_{name}": np.array([getattr(c, name) for _, c in found], dtype=np.float64)
+                   for name in ("order", "rpm", "frequency_hz", "damping_ratio")},
+                "critical_mode": np.array([c.mode for _, c in found], dtype=np.int32)}
+    return xr.Dataset(
+        {"frequency_hz": (("design", "rpm", "mode"), np.stack([t["frequency_hz"].values for t in tables]),
+                          {"units": "Hz", "long_name": "damped natural frequency"}),
+         "damping_ratio": (("design", "rpm", "mode"), np.stack([t["damping_ratio"].values for t in tables]),
+                           {"units": "1"}),
+         "order_frequency_hz": (("rpm", "order"), tables[0]["order_frequency_hz"].values, {"units": "Hz"}),
+         **{name: (("critical",), values) for name, values in critical.items()}},
+        coords={"design": designs, "rpm": ("rpm", rpms, {"units": "rev/min"}), "mode": tables[0]["mode"].values,
+                "order": ("order", orders, {"units": "1"})},
+        attrs={"fidelity": LINEAR_FIDELITY})
+
+
+def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
+    """RK4 (the workflow's corrected runs, from ``results/tables/corrected``) against the
+    exact steady state, for every design and workflow speed with an ``ok`` run of the same
+    configuration: ``rk4_{stat}``, ``steady_{stat}`` [in] and ``relative_{stat}`` =
+    steady / RK4 − 1 along ``case`` (with ``design``, ``rpm``)."""
+    rows = []
+    for design in _designs(config, designs):
+        table_path = design_table_paths(Path(results_dir) / "tables" / LINEAR_FIDELITY, design)[0]
+        table = read_rows(table_path) if table_path.is_file() else {}
+        for rpm in config["speeds_rpm"]:
+            case = case_config(config, design, rpm, LINEAR_FIDELITY)  # the workflow's value: its hash
+            row = table.get(run_file(LINEAR_FIDELITY, design, rpm))
+            if row is None or row["status"] != "ok" or row["config_hash"] != config_hash(case):
+                continue
+            steady = steady_state(case, points=THESIS_POINTS).statistics()
+            rows.append((design, float(rpm), {k: row[k] for k in STATISTIC_FIELDS}, steady))
+    data = {"design": (("case",), np.array([r[0] for r in rows], dtype=object)),
+            "rpm": (("case",), np.array([r[1] for r in rows]), {"units": "rev/min"})}
+    for name in STATISTIC_FIELDS:
+        rk4 = np.array([r[2][name] for r in rows])
+        steady = np.array([r[3][name] for r in rows])
+        data[f"rk4_{name}"] = (("case",), rk4, {"units": "in"})
+        data[f"steady_{name}"] = (("case",), steady, {"units": "in"})
+        data[f"relative_{name}"] = (("case",), steady / rk4 - 1 if rows else rk4, {"units": "1"})
+    return xr.Dataset(data, attrs={"fidelity": LINEAR_FIDELITY,
+                                   "comment": "RK4: 150 revolutions from rest, last 4096 samples; steady: exact "
+                                              "periodic solution, same sample times"})
+
+
+def tuning_dataset(config: dict, design: str, bounds: dict, ranges, n_speeds: int, max_evaluations: int) -> xr.Dataset:
+    """The tuned ``design`` for each speed range of ``ranges`` [rev/min]: ``best`` (range,
+    parameter) in the parameters' units; ``objective``, ``start_objective``,
+    ``baseline_objective`` (the free end) J [in]; the RK4 check at mid range: ``check_rpm``,
+    ``check_steady``, ``check_rk4`` [in]; ``evaluations``."""
+    names = list(bounds)
+    parameters = absorber_type(config["design_table"][design]["type"]).PARAMETERS
+    best, found = [], {k: [] for k in ("objective", "start_objective", "baseline_objective", "check_rpm",
+                                       "check_steady", "check_rk4", "evaluations")}
+    for low, high in ranges:
+        result = tune(config, design, bounds, (low, high), n_speeds=n_speeds, max_evaluations=max_evaluations)
+        rpms = speed_grid((low, high), n_speeds)
+        middle = float(rpms[len(rpms) // 2])
+        [(rpm, steady, rk4)] = verify(config, design, result.parameters, [middle])
+        best.append([float(result.parameters[n]) for n in names])
+        for key, value in (("objective", result.objective), ("start_objective", result.start_objective),
+                           ("baseline_objective", band_energy(config, BASELINE_DESIGN, rpms)),
+                           ("check_rpm", rpm), ("check_steady", steady), ("check_rk4", rk4),
+                           ("evaluations", result.evaluations)):
+            found[key].append(value)
+    ranges = np.asarray(ranges, dtype=np.float64)
+    return xr.Dataset(
+        {"best": (("range", "parameter"), np.array(best)),
+         "lower_bound": (("parameter",), np.array([bounds[n][0] for n in names])),
+         "upper_bound": (("parameter",), np.array([bounds[n][1] for n in names])),
+         "start": (("parameter",), np.array([float(config["design_table"][design][n]) for n in names])),
+         "unit": (("parameter",), np.array([parameters[n].unit for n in names], dtype=object)),
+         **{key: (("range",), np.array(values), {"units": "in"} if key not in ("check_rpm", "evaluations")
+                  else {}) for key, values in found.items()},
+         "range_low": (("range",), ranges[:, 0], {"units": "rev/min"}),
+         "range_high": (("range",), ranges[:, 1], {"units": "rev/min"})},
+        coords={"range": np.arange(len(ranges)), "parameter": names},
+        attrs={"design": design, "design_type": config["design_table"][design]["type"],
+               "baseline": BASELINE_DESIGN, "n_speeds": n_speeds, "max_evaluations": max_evaluations,
+               "objective": "mean over the range's speeds of the band sum at point 19 (in)"})

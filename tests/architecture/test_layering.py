@@ -1,0 +1,109 @@
+"""The folders are the architecture: every import in src/ goes down the layers, and none forms a cycle.
+
+The layers, lowest first (docs/architecture.md): errors, model, config, solver, spectral,
+frequency, storage, execution, reproduction, studies, report, and on top jobs and cli (the
+only modules that may import every layer). A module may import its own layer and the layers
+below; imports inside functions count like any other.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+from helpers import REPO_ROOT
+
+PACKAGE = REPO_ROOT / "src" / "thesis_repro"
+
+#: Layer of every top-level module or folder of the package, lowest first.
+LAYERS = ("errors", "model", "config", "solver", "spectral", "frequency", "storage", "execution",
+          "reproduction", "studies", "report", ("jobs", "cli"), ("__init__", "__main__"))
+
+
+def layer_rank(module: str) -> int:
+    """Rank of ``thesis_repro.X...`` by its top-level part X (ValueError when X is no layer)."""
+    top = module.split(".")[1] if "." in module else "__init__"
+    for rank, names in enumerate(LAYERS):
+        if top in ((names,) if isinstance(names, str) else names):
+            return rank
+    raise ValueError(f"{module}: {top!r} is not a layer of docs/architecture.md; add it to LAYERS")
+
+
+def module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def imports_of(path: Path) -> set[str]:
+    """Every ``thesis_repro`` module that ``path`` imports, anywhere in the file."""
+    name = module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names if a.name.startswith("thesis_repro"))
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1] + ([base] if base else []))
+            if not base.startswith("thesis_repro"):
+                continue
+            for alias in node.names:  # "from pkg import submodule" imports the submodule
+                candidate = f"{base}.{alias.name}"
+                found.add(candidate if candidate in MODULES else base)
+    return found - {name}
+
+
+MODULES = {module_name(p): p for p in PACKAGE.rglob("*.py")}
+GRAPH = {name: imports_of(path) for name, path in MODULES.items()}
+
+
+def test_every_module_belongs_to_a_layer():
+    for name in MODULES:
+        layer_rank(name)
+
+
+@pytest.mark.parametrize("name", sorted(GRAPH))
+def test_imports_go_down_the_layers(name):
+    rank = layer_rank(name)
+    upward = [target for target in sorted(GRAPH[name]) if layer_rank(target) > rank]
+    assert not upward, f"{name} imports a higher layer: {', '.join(upward)}"
+
+
+def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One import cycle of ``graph`` as a list of modules (first = last), or None."""
+    state: dict[str, int] = {}  # 1 = on the current path, 2 = done
+    path: list[str] = []
+
+    def visit(node: str) -> list[str] | None:
+        state[node] = 1
+        path.append(node)
+        for target in sorted(graph.get(node, ())):
+            if state.get(target) == 1:
+                return path[path.index(target):] + [target]
+            if target not in state and (cycle := visit(target)):
+                return cycle
+        path.pop()
+        state[node] = 2
+        return None
+
+    for node in sorted(graph):
+        if node not in state and (cycle := visit(node)):
+            return cycle
+    return None
+
+
+def test_no_import_cycle():
+    cycle = find_cycle(GRAPH)
+    assert cycle is None, "import cycle: " + " -> ".join(cycle)
+
+
+def test_the_checks_catch_an_upward_import_and_a_cycle():
+    """Negative controls: the checks above fail on a graph with an upward import or a cycle."""
+    assert layer_rank("thesis_repro.report.build") > layer_rank("thesis_repro.model.crankshaft")
+    assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert find_cycle({"a": {"b"}, "b": set()}) is None
+    with pytest.raises(ValueError, match="not a layer"):
+        layer_rank("thesis_repro.somewhere_new")

@@ -1,0 +1,90 @@
+"""The thesis-repro command line: simulate, designs, error handling."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from thesis_repro.cli.main import EXIT_CONFIG, main
+from thesis_repro.storage.netcdf import result_dataset, write_atomic
+
+
+def test_simulate_writes_netcdf_with_provenance(tmp_path, capsys):
+    output = tmp_path / "ideal_10_6000.nc"
+    assert main(["simulate", "ideal_10", "--rpm", "6000", "--set", "n_samples=64", "-o", str(output)]) == 0
+    assert "us/step" in capsys.readouterr().err  # progress line
+    with xr.open_dataset(output) as ds:
+        assert ds["displacement"].dims == ("time", "point")
+        assert ds["displacement"].attrs["units"] == "in"
+        assert ds["rotation"].attrs["units"] == "rad"
+        assert ds["time"].attrs["units"] == "s"
+        assert ds["displacement"].dtype == np.float32
+        assert list(ds["point"].values) == list(range(1, 20))
+        assert ds.sizes["time"] == 64
+        assert ds.attrs["design"] == "ideal_10"
+        assert ds.attrs["fidelity"] == "thesis"
+        assert ds.attrs["rpm"] == 6000
+        assert ds.attrs["switch_float32"] == 1
+        assert ds.attrs["solver_n_samples"] == 64
+        assert ds.attrs["design_bdamp"] == 10.0
+        assert len(ds.attrs["config_hash"]) == 64
+        assert json.loads(ds.attrs["config_json"])["solver"]["n_samples"] == 64
+        assert len(ds.attrs["code_git_commit"]) >= 7
+        assert ds.attrs["version_numba"]
+        assert ds.attrs["us_per_step"] > 0
+        assert ds.attrs["n_steps"] == int(ds["step"][-1])
+        assert float(ds["listing_time"][0]) > 0.7
+
+
+def test_designs_lists_parameters_with_units(capsys):
+    assert main(["designs"]) == 0
+    out = capsys.readouterr().out
+    assert "ideal_100" in out and "bdamp = 100.0 lbf*in*s/rad" in out
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["simulate", "ideal_7", "--rpm", "3000"], "design 'ideal_7'"),
+    (["simulate", "free_end", "--rpm", "-3000"], "rpm"),
+    (["simulate", "free_end", "--rpm", "3000", "--fidelity", "exact"], "--fidelity"),
+    (["simulate", "free_end", "--rpm", "3000", "--set", "bdamp=-1"], "'bdamp'"),
+    (["simulate", "free_end", "--rpm", "3000", "--set", "tskip=0.9"], "--set tskip"),
+    (["simulate", "free_end", "--rpm", "6000", "--fidelity", "corrected", "--set", "n_samples=99999"],
+     "do not fit"),
+])
+def test_bad_arguments_exit_with_message_and_write_nothing(tmp_path, capsys, argv, fragment):
+    output = tmp_path / "out.nc"
+    assert main(argv + ["-o", str(output)]) == EXIT_CONFIG
+    err = capsys.readouterr().err
+    assert fragment in err
+    assert "Traceback" not in err
+    assert not output.exists()
+
+
+def test_help_on_every_command(capsys):
+    for argv in (["--help"], ["simulate", "--help"], ["designs", "--help"]):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 0
+    assert "KEY=VALUE" in capsys.readouterr().out
+
+
+def test_failed_write_leaves_no_file(tmp_path, monkeypatch, make_case):
+    from thesis_repro.solver.simulate import simulate
+
+    case = make_case("free_end", 6000, "thesis")
+    case["solver"]["n_samples"] = 8
+    dataset = result_dataset(simulate(case), case)
+
+    def broken(self, path, **kwargs):
+        with open(path, "wb") as handle:
+            handle.write(b"partial")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", broken)
+    target = tmp_path / "case.nc"
+    with pytest.raises(OSError, match="disk full"):
+        write_atomic(dataset, target)
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,137 @@
+"""Bad input is rejected before any simulation, with the file, entry and field named."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from thesis_repro.config.case import apply_overrides, case_config, config_hash
+from thesis_repro.config.loader import load_config
+from thesis_repro.errors import ConfigError
+
+
+def edit(path: Path, change) -> None:
+    data = yaml.safe_load(path.read_text())
+    change(data)
+    path.write_text(yaml.safe_dump(data))
+
+
+def rejected(config_dir, *fragments):
+    with pytest.raises(ConfigError) as info:
+        load_config(config_dir / "config.yaml")
+    message = str(info.value)
+    for fragment in fragments:
+        assert fragment in message, f"{fragment!r} not in {message!r}"
+    return message
+
+
+def test_repository_config_is_valid(project_config):
+    assert project_config["designs"][:4] == ["free_end", "ideal_1", "ideal_10", "ideal_100"]
+    assert set(project_config["designs"]) == set(project_config["design_table"])  # every thesis design runs
+    assert len(project_config["designs"]) == 17
+    assert set(project_config["fidelities"]) == {"thesis", "corrected"}
+
+
+def test_missing_config_file(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        load_config(tmp_path / "nope.yaml")
+
+
+def test_yaml_syntax_error(config_dir):
+    (config_dir / "designs.yaml").write_text("free_end: {type: theoretical_damper, bdamp: [1,\n")
+    rejected(config_dir, "designs.yaml", "YAML syntax error")
+
+
+@pytest.mark.parametrize("change, fragments", [
+    (lambda d: d["free_end"].update(type="warp_drive"), ["design 'free_end'", "type", "theoretical_damper"]),
+    (lambda d: d["free_end"].update(colour=3), ["design 'free_end'", "'colour'", "allowed"]),
+    (lambda d: d["ideal_1"].pop("bdamp"), ["design 'ideal_1'", "'bdamp'", "missing"]),
+    (lambda d: d["ideal_1"].update(bdamp=-1.0), ["design 'ideal_1'", "'bdamp'", ">= 0.0"]),
+    (lambda d: d["ideal_1"].update(bdamp="ten"), ["design 'ideal_1'", "'bdamp'", "not a finite number"]),
+    (lambda d: d["ideal_1"].update(bdamp=True), ["'bdamp'", "not a finite number"]),
+])
+def test_bad_design_entries(config_dir, change, fragments):
+    edit(config_dir / "designs.yaml", change)
+    rejected(config_dir, "designs.yaml", *fragments)
+
+
+@pytest.mark.parametrize("change, fragments", [
+    (lambda c: c.update(speeds_rpm=[1500, -5]), ["speeds_rpm.1", "-5"]),
+    (lambda c: c.update(speeds_rpm=[0]), ["speeds_rpm.0"]),
+    (lambda c: c.update(speeds_rpm=["fast"]), ["speeds_rpm.0", "'fast'"]),
+    (lambda c: c.update(speeds_rpm=[]), ["speeds_rpm"]),
+    (lambda c: c.update(designs=["free_end", "ideal_7"]), ["'ideal_7'", "allowed"]),
+    (lambda c: c.update(fidelities=["exact"]), ["'exact'", "corrected, thesis"]),
+    (lambda c: c.update(spedes_rpm=[1]), ["spedes_rpm"]),
+])
+def test_bad_workflow_settings(config_dir, change, fragments):
+    edit(config_dir / "config.yaml", change)
+    rejected(config_dir, "config.yaml", *fragments)
+
+
+@pytest.mark.parametrize("change, fragments", [
+    (lambda m: m["shaft"].update(outer_diameter=-2.25), ["shaft.outer_diameter"]),
+    (lambda m: m["crank_web_masses"]["code"][0].update(mass=0.0), ["crank_web_masses.code.0.mass"]),
+    (lambda m: m["bearings"].update(stiffness=-1e6), ["bearings.stiffness"]),
+    (lambda m: m["bearings"].update(points=[2, 6, 25]), ["bearings.points", "point 25", "1 to 19"]),
+    (lambda m: m["excitation"].update(rod_length="long"), ["excitation.rod_length"]),
+    (lambda m: m["shaft"].pop("youngs_modulus"), ["youngs_modulus"]),
+])
+def test_bad_model(config_dir, change, fragments):
+    edit(config_dir / "model.yaml", change)
+    rejected(config_dir, "model.yaml", *fragments)
+
+
+@pytest.mark.parametrize("change, fragments", [
+    (lambda f: f["thesis"]["solver"].update(dt=0.0), ["thesis.solver.dt"]),
+    (lambda f: f["thesis"]["solver"].update(dt=1e-5), ["thesis.solver.dt", "2e-06"]),
+    (lambda f: f["thesis"]["solver"].update(sample_offset=200), ["sample_offset", "sample_every"]),
+    (lambda f: f["thesis"]["switches"].update(float32="maybe"), ["thesis.switches.float32"]),
+    (lambda f: f["thesis"]["switches"].update(firing="random"), ["firing", "'random'", "listing, text"]),
+    (lambda f: f["thesis"]["switches"].update(bdamp_translation="spring"), ["bdamp_translation"]),
+    (lambda f: f["corrected"]["solver"].update(window="middle"), ["corrected.solver.window"]),
+])
+def test_bad_fidelity(config_dir, change, fragments):
+    edit(config_dir / "fidelities.yaml", change)
+    rejected(config_dir, "fidelities.yaml", *fragments)
+
+
+def test_overrides_short_names_and_paths(project_config):
+    case = case_config(project_config, "ideal_10", 3000, "thesis")
+    changed = apply_overrides(case, ["bdamp=30", "t_skip=0.9", "float32=false", "model.bearings.stiffness=2e6"])
+    assert changed["absorber"]["bdamp"] == 30
+    assert changed["solver"]["t_skip"] == 0.9
+    assert changed["switches"]["float32"] is False
+    assert changed["model"]["bearings"]["stiffness"] == 2e6
+    assert case["absorber"]["bdamp"] == 10.0  # the input is not modified
+    assert config_hash(changed) != config_hash(case)
+    assert config_hash(apply_overrides(case, [])) == config_hash(case)
+
+
+@pytest.mark.parametrize("assignment, fragments", [
+    ("bogus=1", ["--set bogus", "allowed", "bdamp", "t_skip"]),
+    ("model.bearings.colour=1", ["colour"]),
+    ("bdamp", ["KEY=VALUE"]),
+    ("bdamp=-3", ["'bdamp'", ">= 0.0"]),
+    ("dt=-1", ["solver.dt"]),
+    ("rpm=0", ["rpm"]),
+])
+def test_bad_overrides(project_config, assignment, fragments):
+    case = case_config(project_config, "ideal_10", 3000, "thesis")
+    with pytest.raises(ConfigError) as info:
+        apply_overrides(case, [assignment])
+    for fragment in fragments:
+        assert fragment in str(info.value)
+
+
+@pytest.mark.parametrize("design, rpm, fidelity, fragment", [
+    ("ideal_7", 3000, "thesis", "allowed: .*free_end"),
+    ("free_end", -100, "thesis", "rpm"),
+    ("free_end", "fast", "thesis", "rpm"),
+    ("free_end", 3000, "exact", "allowed: corrected, thesis"),
+])
+def test_bad_case(project_config, design, rpm, fidelity, fragment):
+    with pytest.raises(ConfigError, match=fragment):
+        case_config(project_config, design, rpm, fidelity)

@@ -1,0 +1,301 @@
+"""thesis_repro.reproduction.diff on small synthetic result sets (no simulation): statuses, flags,
+per-table errors, output formats and the exit codes of ``thesis-repro diff``."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import textwrap
+from collections import defaultdict
+
+import pytest
+
+from thesis_repro.cli.main import main
+from thesis_repro.errors import ConfigError
+from thesis_repro.reproduction.diff import EXIT_NOT_COMPUTED, EXIT_OUTSIDE, cell_flag, compute_diff
+from thesis_repro.reproduction.published import load_published
+from thesis_repro.reproduction.run_plan import KINDS, build_plan
+from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, RunStatistics, write_design_table
+from thesis_repro.spectral import frequency_resolution_hz
+
+DF = frequency_resolution_hz()
+
+
+class Synthetic:
+    """Computed results that equal the published cells of some tables (as run), written as
+    design tables; the as-printed files get 110 % of the published values."""
+
+    def __init__(self, plan, tables):
+        self.plan = plan
+        self.values: dict[str, dict[str, float]] = defaultdict(dict)
+        self.peaks: dict[str, list[tuple[int, float, float]]] = defaultdict(list)
+        self.hashes: dict[str, str] = {}
+        self.cells = [c for c in load_published() if c.table in tables and c.value is not None]
+        for kind, factor in zip(KINDS, (1.0, 1.1)):  # as run first: it wins a shared file
+            for cell in self.cells:
+                resolution = self.resolution(cell, kind)
+                if resolution is None:
+                    continue
+                self.hashes[resolution.path] = resolution.config_hash
+                if cell.statistic in ("sum", "max"):
+                    self.values[resolution.path].setdefault(f"{cell.statistic}_{cell.point}", cell.value * factor)
+                elif cell.statistic == "peak":
+                    frequency = round(cell.frequency_hz / DF) * DF
+                    peaks = self.peaks[resolution.path]
+                    if not any(p == cell.point and f == frequency for p, f, _ in peaks):
+                        peaks.append((cell.point, frequency, cell.value * factor))
+        self.present = set(self.hashes)
+
+    def resolution(self, cell, kind):
+        run = self.plan.tables[cell.table].run_for(cell.design, cell.point)
+        resolution = self.plan.resolve(run, kind, cell.rpm)
+        return resolution if resolution.status == "planned" else None
+
+    def file(self, table, design, rpm, kind="as_run"):
+        cell = next(c for c in self.cells if (c.table, c.design, c.rpm) == (table, design, rpm))
+        return self.resolution(cell, kind).path
+
+    def write(self, root):
+        by_design = defaultdict(list)
+        for path in self.present:
+            _, fidelity, design, *_ = path.split("/")
+            statistics = {k: self.values[path].get(k, math.nan) for k in STATISTIC_FIELDS}
+            by_design[(fidelity, design)].append(RunStatistics(
+                file=path, design=design, variant="plain", rpm=0.0, fidelity=fidelity, status="ok", t_skip=0.7,
+                config_hash=self.hashes[path], statistics=statistics, peaks=tuple(self.peaks[path])))
+        for (fidelity, design), cases in by_design.items():
+            write_design_table(cases, root / "tables" / fidelity, design)
+        return root
+
+
+@pytest.fixture(scope="module")
+def plan(project_config):
+    return build_plan(project_config)
+
+
+@pytest.fixture
+def table3(plan):
+    return Synthetic(plan, (3,))
+
+
+def diff_of(project_config, root, **options):
+    return compute_diff(project_config, root, **options)
+
+
+def find(diff, table, design, rpm, point, statistic, frequency=None):
+    return next(d for d in diff.cells if (d.cell.table, d.cell.design, d.cell.rpm, d.cell.point, d.cell.statistic)
+                == (table, design, rpm, point, statistic)
+                and (frequency is None or d.cell.frequency_hz == frequency))
+
+
+# ---------------------------------------------------------------------------------------------
+# Exit codes
+# ---------------------------------------------------------------------------------------------
+
+
+def test_results_equal_to_the_tables_pass(project_config, plan, table3, tmp_path):
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    assert diff.exit_code == 0
+    summary = {row["block"]: row for row in diff.summary()}
+    assert summary["all"]["as_run_max"] == 0.0
+    assert summary["free_end"]["as_run_n"] == 36                 # 6000 RPM is blank
+    assert summary["ideal_10"]["unreproducible"] == 16           # 1500-2500 and 3500 RPM
+    assert summary["free_end"]["as_printed_mean"] == pytest.approx(0.1)
+
+
+def test_a_cell_beyond_the_tolerance_fails(project_config, table3, tmp_path):
+    file = table3.file(3, "free_end", 4000)
+    table3.values[file]["sum_19"] *= 1.01
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    assert diff.exit_code == EXIT_OUTSIDE
+    assert [(d.cell.design, d.cell.rpm, d.cell.point, d.cell.statistic) for d in diff.failures] == \
+        [("free_end", 4000, 19, "sum")]
+    assert diff.failures[0].as_run.rel_error == pytest.approx(0.01)
+    assert "| free_end | 4000 | 19 | sum |" in diff.to_markdown().split("## Flagged")[0]
+    assert diff_of(project_config, tmp_path, tables=[3], tolerance=0.02).exit_code == 0
+
+
+def test_a_small_error_within_the_tolerance_passes(project_config, table3, tmp_path):
+    file = table3.file(3, "ideal_100", 5000)
+    table3.values[file]["max_10"] *= 1 + 5e-4
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    assert diff.exit_code == 0
+    assert find(diff, 3, "ideal_100", 5000, 10, "max").as_run.rel_error == pytest.approx(5e-4)
+
+
+def test_a_typo_cell_is_reported_but_never_fails(project_config, table3, tmp_path):
+    cell = find(diff_of(project_config, table3.write(tmp_path), tables=[3]), 3, "ideal_100", 4000, 10, "max")
+    assert cell.flag == "typo"
+    table3.values[table3.file(3, "ideal_100", 4000)]["max_10"] = 0.145159   # the audit's value
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    cell = find(diff, 3, "ideal_100", 4000, 10, "max")
+    assert cell.as_run.status == "outside" and diff.exit_code == 0
+    assert cell in [d for d in diff.cells if d.flag]
+    assert "suspected typo" in diff.to_markdown().split("## Flagged cells")[1].split("## Not reproducible")[0]
+    summary = {row["block"]: row for row in diff.summary()}
+    assert summary["ideal_100"]["as_run_max"] == 0.0 and summary["ideal_100"]["flagged"] == 1
+
+
+def test_reduced_precision_cells_are_compared_to_their_printed_digits(project_config, table3, tmp_path):
+    file = table3.file(3, "ideal_10", 3000)            # max 19th printed 0.075000
+    table3.values[file]["max_19"] = 0.075697            # truncated to the printed digits: 0.075
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    cell = find(diff, 3, "ideal_10", 3000, 19, "max")
+    assert cell.flag == "reduced_precision" and cell.as_run.status == "ok"
+    assert cell.as_run.rel_error == pytest.approx(0.697 / 75, rel=1e-3)
+    assert diff.exit_code == 0
+    table3.values[file]["max_19"] = 0.0762              # more than one unit of the last digit
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    assert find(diff, 3, "ideal_10", 3000, 19, "max").as_run.status == "outside"
+    assert diff.exit_code == EXIT_OUTSIDE
+
+
+def test_a_missing_result_is_reported_as_missing(project_config, table3, tmp_path):
+    file = table3.file(3, "free_end", 2000)
+    table3.present.discard(file)
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    cell = find(diff, 3, "free_end", 2000, 10, "sum")
+    assert cell.as_run.status == "missing" and "snakemake" in cell.as_run.reason
+    assert diff.exit_code == EXIT_NOT_COMPUTED
+    assert "missing" in diff.to_markdown().split("## Not computed")[1]
+
+
+def test_a_result_of_another_configuration_is_stale(project_config, table3, tmp_path):
+    table3.hashes[table3.file(3, "ideal_1", 4500)] = "0" * 64
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    assert find(diff, 3, "ideal_1", 4500, 19, "max").as_run.status == "stale"
+    assert diff.exit_code == EXIT_NOT_COMPUTED
+
+
+def test_an_outside_cell_takes_precedence_over_a_missing_one(project_config, table3, tmp_path):
+    table3.present.discard(table3.file(3, "free_end", 2000))
+    table3.values[table3.file(3, "free_end", 3000)]["max_10"] *= 1.1
+    assert diff_of(project_config, table3.write(tmp_path), tables=[3]).exit_code == EXIT_OUTSIDE
+
+
+def test_unreproducible_and_blank_cells_are_reported_with_the_reason(project_config, table3, tmp_path):
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    low = find(diff, 3, "ideal_10", 1500, 19, "sum")
+    assert low.as_run.status == "unreproducible" and "not reproduced by any bdamp" in low.as_run.reason
+    assert low.as_printed.value is not None         # the listing's run exists, and is compared
+    blank = find(diff, 3, "free_end", 6000, 10, "sum")
+    assert blank.as_run.status == "blank"
+    section = diff.to_markdown().split("## Not reproducible (as run)")[1].split("##")[0]
+    assert "| 3 | ideal_10 | 1500, 2000, 2500 | unreproducible |" in section
+
+
+# ---------------------------------------------------------------------------------------------
+# Peak tables
+# ---------------------------------------------------------------------------------------------
+
+
+def test_peaks_are_matched_within_one_bin(project_config, plan, tmp_path):
+    synthetic = Synthetic(plan, (10,))
+    diff = diff_of(project_config, synthetic.write(tmp_path), tables=[10])
+    assert diff.exit_code == 0
+    cell = find(diff, 10, "free_end", 4500, 19, "peak", 465.0)
+    assert cell.as_run.status == "ok" and cell.as_run.frequency_hz == pytest.approx(381 * DF)
+    file = synthetic.file(10, "free_end", 4500)
+    synthetic.peaks[file] = [(p, f + 3 * DF if f == 381 * DF else f, a) for p, f, a in synthetic.peaks[file]]
+    diff = diff_of(project_config, synthetic.write(tmp_path), tables=[10])
+    moved = find(diff, 10, "free_end", 4500, 19, "peak", 465.0)
+    assert moved.as_run.status == "no_peak" and "468.75 Hz" in moved.as_run.reason
+    assert diff.exit_code == EXIT_OUTSIDE
+
+
+def test_peak_increases_are_differences_to_the_baseline_block(project_config, tmp_path):
+    runs = tmp_path / "runs.yaml"
+    runs.write_text(textwrap.dedent("""
+        fidelity: thesis
+        runs:
+          free_end:
+            as_run: {design: free_end, set: [t_skip=0.9], rpm: {5500: {set: [t_skip=0.8]}}}
+            as_printed: {design: free_end}
+          stand_in:
+            as_run: {design: ideal_10}
+            as_printed: {design: ideal_10}
+        tables:
+          10: {blocks: {free_end: free_end, roller_9: stand_in}, increase_over: free_end}
+        """))
+    plan = build_plan(project_config, runs)
+    synthetic = Synthetic(plan, (10,))
+    diff = compute_diff(project_config, synthetic.write(tmp_path), runs_file=runs, tables=[10], plan=plan)
+    published = {(c.design, c.point, c.frequency_hz, c.statistic): c.value for c in synthetic.cells}
+    increases = [d for d in diff.cells if d.cell.statistic == "peak_increase" and d.cell.value is not None]
+    assert increases
+    for d in increases:
+        key = (d.cell.point, d.cell.frequency_hz)
+        expected = published[("roller_9", *key, "peak")] - published[("free_end", *key, "peak")]
+        assert d.as_run.value == pytest.approx(expected, abs=1e-12)
+    zero = find(diff, 10, "roller_9", 4500, 10, "peak_increase", 393.0)
+    assert zero.cell.value == 0 and zero.as_run.rel_error is None and zero.as_run.status == "ok"
+    assert not zero.counted
+
+
+def test_table_6_tenth_point_columns_are_swapped(plan):
+    table = plan.tables[6]
+    assert table.run_for("elastomer_1", 10) == "free_end" and table.run_for("free_end", 10) == "elastomer_1"
+    assert table.run_for("free_end", 19) == "free_end"
+
+
+def test_flags_come_from_the_transcription_notes():
+    flags = {cell_flag(c) for c in load_published()}
+    assert flags == {None, "typo", "inconsistent", "reduced_precision"}
+
+
+# ---------------------------------------------------------------------------------------------
+# Formats and the command line
+# ---------------------------------------------------------------------------------------------
+
+
+def test_formats_hold_every_cell(project_config, table3, tmp_path):
+    diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
+    document = json.loads(diff.to_json())
+    assert document["exit_code"] == 0 and len(document["cells"]) == len(diff.cells) == 160
+    rows = list(csv.DictReader(io.StringIO(diff.to_csv())))
+    assert len(rows) == 160 and {"as_run_rel_error", "as_printed_rel_error", "flag"} <= set(rows[0])
+    markdown = diff.to_markdown()
+    assert "## Per table and block" in markdown and "### Table 3" in markdown
+
+
+def test_cli_diff_exit_codes(project_config, table3, tmp_path, capsys):
+    root = table3.write(tmp_path)
+    assert main(["diff", "--results", str(root), "--table", "3", "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["exit_code"] == 0
+    table3.values[table3.file(3, "ideal_1", 5000)]["sum_10"] *= 1.002
+    table3.write(tmp_path)
+    assert main(["diff", "--results", str(root), "--table", "3"]) == EXIT_OUTSIDE
+    assert main(["diff", "--results", str(root), "--table", "3", "--tolerance", "0.01"]) == 0
+
+
+@pytest.mark.parametrize("arguments, words", [
+    (["--table", "12"], ["--table", "12", "allowed: 3, 4, 5, 6, 7, 8, 9, 10, 11"]),
+    (["--table", "2"], ["Table 2 is model data"]),
+    (["--results", "{tmp}/nothing"], ["no computed tables", "snakemake -j2"]),
+])
+def test_cli_diff_bad_arguments(tmp_path, capsys, arguments, words):
+    assert main(["diff", *[a.format(tmp=tmp_path) for a in arguments]]) == 2
+    error = capsys.readouterr().err
+    for word in words:
+        assert word in error
+
+
+@pytest.mark.parametrize("value", ["-0.1", "abc", "nan"])
+def test_cli_diff_rejects_a_bad_tolerance(value, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["diff", f"--tolerance={value}"])
+    assert exit_.value.code == 2 and "--tolerance" in capsys.readouterr().err
+
+
+def test_compute_diff_rejects_a_negative_tolerance(project_config, tmp_path):
+    with pytest.raises(ConfigError, match="--tolerance"):
+        compute_diff(project_config, tmp_path, tolerance=-1e-3)
+
+
+def test_a_damaged_table_is_a_clear_error(project_config, table3, tmp_path, capsys):
+    root = table3.write(tmp_path)
+    (root / "tables" / "thesis" / "free_end.csv").write_text("file,sum\nx,1\n")
+    assert main(["diff", "--results", str(root), "--table", "3"]) == 2
+    assert "free_end.csv: not a thesis-repro table" in capsys.readouterr().err
