@@ -27,7 +27,7 @@ from thesis_repro.reproduction.statistics import write_tables
 from thesis_repro.storage.layout import run_file
 from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.storage.tracking import Store
-from thesis_repro.studies.ablation import run_ablation
+from thesis_repro.studies.ablation import ablation_case_jobs, run_ablation_cases, write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
@@ -83,7 +83,9 @@ def _simulate(small: SmallResults, config: dict, store: Store) -> None:
 
 def _report_data(small: SmallResults, config: dict, store: Store) -> None:
     settings = load_report_settings(config, small.settings_file)
-    run_ablation(config, settings, ABLATED, small.results, store=store)
+    for paths in ablation_case_jobs(config, settings, ABLATED, cases_per_job=5):  # as the workflow's jobs
+        run_ablation_cases(config, settings, ABLATED, small.results, list(paths), store=store)
+    write_ablation_diff(config, settings, ABLATED, small.results)
     write_divergence_evidence(config, settings.divergence_speeds,
                               small.results / "findings" / "elastomer_divergence.json")
     beyond = small.results / "beyond"
