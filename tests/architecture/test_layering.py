@@ -9,6 +9,7 @@ below; imports inside functions count like any other.
 from __future__ import annotations
 
 import ast
+import sys
 from pathlib import Path
 
 import pytest
@@ -107,3 +108,9 @@ def test_the_checks_catch_an_upward_import_and_a_cycle():
     assert find_cycle({"a": {"b"}, "b": set()}) is None
     with pytest.raises(ValueError, match="not a layer"):
         layer_rank("thesis_repro.somewhere_new")
+
+
+def test_no_module_is_named_after_a_standard_library_module():
+    names = {path.stem for path in PACKAGE.rglob("*.py")} | {path.name for path in PACKAGE.rglob("*") if path.is_dir()}
+    shadowing = sorted(names & set(sys.stdlib_module_names) - {"__init__", "__main__"})
+    assert not shadowing, f"modules or folders named after the standard library: {', '.join(shadowing)}"

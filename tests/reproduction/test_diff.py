@@ -14,10 +14,10 @@ import pytest
 
 from thesis_repro.cli.main import main
 from thesis_repro.errors import ConfigError
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
 from thesis_repro.reproduction.diff import EXIT_NOT_COMPUTED, EXIT_OUTSIDE, cell_flag, compute_diff
 from thesis_repro.reproduction.published import load_published
 from thesis_repro.reproduction.run_plan import KINDS, build_plan
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, RunStatistics, write_design_table
 from thesis_repro.spectral import frequency_resolution_hz
 
 DF = frequency_resolution_hz()

@@ -12,7 +12,7 @@ from thesis_repro.cli.main import main
 from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.config.loader import load_config
 from thesis_repro.execution import run_cases
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, read_rows, write_tables
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, read_rows, write_tables
 from thesis_repro.spectral import case_statistics
 from thesis_repro.storage.layout import design_table_paths
 from thesis_repro.storage.tracking import Store

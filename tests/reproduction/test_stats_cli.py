@@ -9,14 +9,14 @@ import pytest
 import xarray as xr
 
 from thesis_repro.cli.main import main
-from thesis_repro.reproduction.published import load_published
-from thesis_repro.reproduction.statistics import (
+from thesis_repro.reproduction.band_tables import (
     STATISTIC_FIELDS,
     read_peaks,
     read_rows,
     run_statistics,
     write_design_table,
 )
+from thesis_repro.reproduction.published import load_published
 from thesis_repro.spectral import case_statistics
 
 

@@ -106,7 +106,7 @@ def test_diverging_cases_are_recorded_and_the_workflow_goes_on(tmp_path):
 def test_a_diverged_case_gives_a_table_row_without_statistics(tmp_path, make_case):
     import math
 
-    from thesis_repro.reproduction.statistics import run_statistics
+    from thesis_repro.reproduction.band_tables import run_statistics
     from thesis_repro.storage.layout import record_path
     from thesis_repro.storage.run_records import write_run_record
 

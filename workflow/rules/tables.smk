@@ -1,4 +1,4 @@
-# Per-case statistics gathered into one table per fidelity and design (thesis_repro.reproduction.statistics):
+# Per-case statistics gathered into one table per fidelity and design (thesis_repro.reproduction.band_tables):
 # results/tables/{fidelity}/{design}.csv, .peaks.csv and .nc; and the diff against the
 # published tables (thesis_repro.reproduction.diff): results/diff.md and results/diff.json.
 # One job per fidelity computes the statistics of all its cases.

@@ -9,9 +9,9 @@ from pathlib import Path
 
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, StatisticsError
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, run_statistics
 from thesis_repro.reproduction.diff import DEFAULT_TOLERANCE, EXIT_NOT_COMPUTED, EXIT_OUTSIDE, compute_diff
 from thesis_repro.reproduction.run_plan import RUNS_FILE, STATISTICS_TABLES
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, run_statistics
 
 
 def _default_results(config: dict) -> Path:

@@ -14,8 +14,8 @@ import xarray as xr
 
 from thesis_repro.report import figures
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS
 
 #: Agreement required between RK4 and the steady state (1e-3 relative).
 AGREEMENT = 1e-3

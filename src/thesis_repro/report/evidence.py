@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
 from thesis_repro.reproduction.results import Case, ResultSet
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
 """The reproduction of the thesis tables: the published tables (reference data, read only to
 compare), the run configurations of each table block (:mod:`.run_plan`), the band-statistics
-tables (:mod:`.statistics`), the one lookup of results (:mod:`.results`) and the diff.
+tables (:mod:`.band_tables`), the one lookup of results (:mod:`.results`) and the diff.
 """

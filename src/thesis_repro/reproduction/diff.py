@@ -3,7 +3,7 @@
 For every printed cell of Tables 3–11 (:mod:`thesis_repro.reproduction.published`) the diff looks up the
 value computed for the block's run (:mod:`thesis_repro.reproduction.run_plan`), once for the configuration
 that reproduces the table (*as run*) and once for the listing as printed (*as printed*),
-in the per-design tables of :mod:`thesis_repro.reproduction.statistics`, and reports the relative error
+in the per-design tables of :mod:`thesis_repro.reproduction.band_tables`, and reports the relative error
 ``|computed - published| / |published|`` (dimensionless).
 
 Each comparison ends in one status:

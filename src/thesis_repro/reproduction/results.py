@@ -4,7 +4,7 @@ a speed, its status, statistics, band peaks and time series.
 A case is looked up as the diff does (:mod:`thesis_repro.reproduction.diff`): a published block's run
 through the run plan (:mod:`thesis_repro.reproduction.run_plan`), a design's plain run by its file name
 (:func:`thesis_repro.storage.layout.run_file`); its statistics come from the per-design tables
-(:mod:`thesis_repro.reproduction.statistics`), checked against the case's configuration hash. A case the
+(:mod:`thesis_repro.reproduction.band_tables`), checked against the case's configuration hash. A case the
 workflow did not run, a missing or stale result, and a diverged case each get their own
 status and reason, so that the report can say so instead of failing. A diverged case has a run record
 ``{rpm}.json`` (:mod:`thesis_repro.storage.netcdf`) and no NetCDF file; its error comes from the record.
@@ -19,8 +19,8 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.reproduction.band_tables import read_peaks, read_rows
 from thesis_repro.reproduction.run_plan import RunPlan
-from thesis_repro.reproduction.statistics import read_peaks, read_rows
 from thesis_repro.storage.layout import design_table_paths, record_path, rpm_label, run_file
 from thesis_repro.storage.run_records import read_run_record
 

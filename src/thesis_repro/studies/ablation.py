@@ -9,7 +9,7 @@ speeds; a group whose designs or speeds the workflow does not run is not ablated
 (each case becomes a variant). The workflow simulates the cases as ordinary jobs of a few
 cases each (:func:`ablation_case_jobs`, :func:`run_ablation_cases`: one NetCDF file and run
 record per case, so a rerun resumes), then :func:`write_ablation_diff` gathers them
-(:func:`thesis_repro.reproduction.statistics.write_tables`) and compares them with the published
+(:func:`thesis_repro.reproduction.band_tables.write_tables`) and compares them with the published
 tables (:func:`thesis_repro.reproduction.diff.compute_diff`) — the same code as the workflow's own diff.
 
 Layout under ``{results}/ablation/{switch}/``: ``runs.yaml`` (the rewritten runs file),
@@ -30,9 +30,9 @@ import yaml
 from thesis_repro.config.loader import read_yaml
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import run_cases
+from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff import Diff, compute_diff
 from thesis_repro.reproduction.run_plan import RUNS_FILE, RunPlan, build_plan
-from thesis_repro.reproduction.statistics import write_tables
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.studies.settings import AblationGroup, ReportSettings
 

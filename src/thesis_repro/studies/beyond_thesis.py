@@ -28,7 +28,7 @@ from thesis_repro.frequency.modal import modes
 from thesis_repro.frequency.steady_state import steady_state
 from thesis_repro.frequency.tuning import band_energy, speed_grid, tune, verify
 from thesis_repro.model.absorbers.registry import absorber_type
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, read_rows
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, read_rows
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.layout import design_table_paths, run_file
 
