@@ -13,7 +13,7 @@ from thesis_repro.solver.simulate import simulate
 from thesis_repro.storage.layout import record_path, rpm_label
 from thesis_repro.storage.netcdf import result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
-from thesis_repro.storage.tracking import check_analysis_settings, environment_store, track
+from thesis_repro.storage.tracking import check_analysis_settings, track
 
 
 def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None) -> list[dict]:
@@ -31,14 +31,16 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     """Simulate each case and write it atomically to the matching output path.
 
     Prints one progress line per case to ``log`` (default: the current ``sys.stderr``).
-    Each case is recorded in the tracking ``store`` (:class:`thesis_repro.storage.tracking.Store`;
-    default: the one named by ``$THESIS_REPRO_TRACKING_DB``, none when it is unset) with its
-    status, timings, output hash and band statistics.
+    With a tracking ``store`` (:class:`thesis_repro.storage.tracking.Store`, e.g. the one
+    ``$THESIS_REPRO_TRACKING_DB`` names for a local run) each case is recorded in it as it runs,
+    with its status, timings, output hash and band statistics.
 
     Without ``records`` a diverged case raises
     :class:`~thesis_repro.errors.DivergenceError` and writes nothing. With ``records``
     (the workflow) every case also gets its run record ``{rpm}.json``
-    (:func:`thesis_repro.storage.run_records.write_run_record`); a diverged case gets only the record, with
+    (:func:`thesis_repro.storage.run_records.write_run_record`) carrying its tracked run
+    (``tracking``, loaded into the store by the head node:
+    :mod:`thesis_repro.storage.tracking.records`); a diverged case gets only the record, with
     the error, and the remaining cases still run. Returns the NetCDF files written.
     """
     if len(cases) != len(outputs):
@@ -50,7 +52,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         print(f"{label}: simulating ...", file=log, flush=True)
         start = time.perf_counter()
         try:
-            with track(store if store is not None else environment_store(), case, output) as run:
+            with track(store, case, output) as run:
                 result = simulate(case)
                 dataset = result_dataset(result, case)
                 run.measured(result, dataset)
@@ -60,12 +62,13 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
             if not records:
                 raise
             write_run_record(record_path(output), case, "diverged", error=str(error), step=error.step,
-                             time_s=error.time_s, t_skip=case["solver"]["t_skip"])
+                             time_s=error.time_s, t_skip=case["solver"]["t_skip"], tracking=run.record())
             print(f"{label}: DIVERGED: {error}; no NetCDF written", file=log, flush=True)
             continue
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
-                             n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"])
+                             n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
+                             tracking=run.record())
         print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step, "
               f"{time.perf_counter() - start:.1f} s -> {output}"
               + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),

@@ -22,7 +22,6 @@ from thesis_repro.reproduction.diff import compute_diff, write_diff_reports
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.storage.layout import netcdf_path
 from thesis_repro.storage.netcdf import write_atomic
-from thesis_repro.storage.tracking import workflow_store
 from thesis_repro.studies.ablation import run_ablation_cases, write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset, tuning_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
@@ -40,7 +39,7 @@ def ablation_cases_job(snakemake_config: dict, switch: str, results_dir: str, pa
 
     def work(log):
         config, settings = _configurations(snakemake_config)
-        run_ablation_cases(config, settings, switch, results_dir, paths, log=log, store=workflow_store(config))
+        run_ablation_cases(config, settings, switch, results_dir, paths, log=log)
 
     guarded_job(log_path, work)
 
@@ -152,7 +151,7 @@ def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, records,
     def work(log):
         config = load_workflow_config(snakemake_config)
         cases = prepare_cases(config, design, fidelity, speeds)
-        run_cases(cases, [netcdf_path(r) for r in records], log=log, store=workflow_store(config), records=True)
+        run_cases(cases, [netcdf_path(r) for r in records], log=log, records=True)
 
     guarded_job(log_path, work)
 

@@ -11,7 +11,11 @@ import helpers.workflow as wf
 from thesis_repro.cli.main import EXIT_DIVERGED, main
 from thesis_repro.errors import DivergenceError
 from thesis_repro.execution import run_cases
+from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.solver.simulate import simulate
+from thesis_repro.storage.layout import record_path, run_file
+from thesis_repro.storage.run_records import write_run_record
 from thesis_repro.storage.tracking import DB_ENV, INVOCATION_ENV, Store
 
 STEP_AND_TIME = re.compile(r"at step (\d+) \(t = ([0-9.]+) s\)")
@@ -120,14 +124,10 @@ def test_a_diverged_case_gives_a_table_row_without_statistics(tmp_path, make_cas
     assert row.peaks == ()
 
 
-def test_the_diff_shows_our_divergence_beside_an_unreproducible_block(tmp_path, make_case):
-    from thesis_repro.reproduction.diff import _Results
-    from thesis_repro.storage.layout import record_path, run_file
-    from thesis_repro.storage.run_records import write_run_record
-
+def test_the_diff_shows_our_divergence_beside_an_unreproducible_block(tmp_path, make_case, project_config):
     case = make_case("elastomer_2", 2500, "thesis")
     write_run_record(record_path(tmp_path / run_file("thesis", "elastomer_2", 2500)), case, "diverged",
                      error="the state diverged at step 5 (t = 0.000005 s)", step=5, time_s=5e-6, t_skip=0.7)
-    results = _Results(tmp_path, "thesis")
-    assert "at step 5" in results.divergence("elastomer_2", 2500)
-    assert results.divergence("elastomer_2", 3000) is None
+    results = ResultSet(project_config, tmp_path, build_plan(project_config))
+    assert "at step 5" in results.divergence("thesis", "elastomer_2", 2500)
+    assert results.divergence("thesis", "elastomer_2", 3000) is None

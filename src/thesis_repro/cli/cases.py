@@ -9,6 +9,7 @@ from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases, run_cases
 from thesis_repro.model.absorbers.registry import absorber_type
+from thesis_repro.storage.tracking import environment_store
 
 
 def command_simulate(args: argparse.Namespace) -> int:
@@ -23,7 +24,7 @@ def command_simulate(args: argparse.Namespace) -> int:
         if isinstance(error, ConfigError):
             raise
         raise ConfigError(str(error)) from None
-    run_cases(cases, [args.output])
+    run_cases(cases, [args.output], store=environment_store())
     return 0
 
 

@@ -14,7 +14,9 @@ from pathlib import Path
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, TrackingError
 from thesis_repro.spectral import THESIS_POINTS
-from thesis_repro.storage.tracking.store import DB_ENV, DB_FILE_NAME, STATUSES, Store, _json
+from thesis_repro.storage.tracking.records import rebuild
+from thesis_repro.storage.tracking.rows import as_json as _json
+from thesis_repro.storage.tracking.store import DB_ENV, DB_FILE_NAME, STATUSES, Store
 
 # --------------------------------------------------------------------------------------------
 # Presentation: flattening, the runs table, compare
@@ -99,7 +101,7 @@ def runs_table(runs: list[dict], all_parameters: bool = False) -> str:
     names = _short_names(keys)
     metrics = _metric_names(runs)
     header = ["run", "inv", "started (UTC)", "status", "design", "fidelity", "rpm", *(names[k] for k in keys),
-              "wall_s", "us/step", *(f"{m} [in]" for m in metrics)]
+              "wall_s", "us/step", *(f"{m} [in]" for m in metrics), "host", "slurm job"]
     rows = []
     for run in runs:
         flat = _parameters(run)
@@ -108,16 +110,17 @@ def runs_table(runs: list[dict], all_parameters: bool = False) -> str:
                      run["design"], run["fidelity"], f"{run['rpm']:g}", *(_text(flat.get(k)) for k in keys),
                      "" if run["wall_time_s"] is None else f"{run['wall_time_s']:.2f}",
                      "" if run["us_per_step"] is None else f"{run['us_per_step']:.3f}",
-                     *("" if run["metrics"].get(m) is None else f"{run['metrics'][m]:.6g}" for m in metrics)])
+                     *("" if run["metrics"].get(m) is None else f"{run['metrics'][m]:.6g}" for m in metrics),
+                     _text(run.get("hostname")), _text(run.get("slurm_job_id"))])
     numbers = 7 + len(keys)  # wall_s, us/step and the metrics
     right = {0, 1, 6} | set(range(numbers, numbers + 2 + len(metrics)))
     return _render(header, rows, right)
 
 
 _CSV_FIELDS = ("id", "invocation_id", "started_at", "ended_at", "status", "window_status", "design", "fidelity", "rpm",
-               "config_hash", "git_commit", "git_dirty", "hostname", "elapsed_s", "wall_time_s", "n_steps",
-               "us_per_step", "error", "diverged_step", "diverged_time_s", "output_path", "output_sha256",
-               "data_sha256")
+               "config_hash", "git_commit", "git_dirty", "hostname", "slurm_job_id", "elapsed_s", "wall_time_s",
+               "n_steps", "us_per_step", "error", "diverged_step", "diverged_time_s", "output_path", "output_sha256",
+               "data_sha256", "run_uid")
 
 
 def runs_csv(runs: list[dict]) -> str:
@@ -266,6 +269,14 @@ def command_invocations(args: argparse.Namespace) -> int:
     return 0
 
 
+def command_rebuild(args: argparse.Namespace) -> int:
+    """``thesis-repro runs rebuild``: recreate the tracking store from the run and invocation records."""
+    results = args.results or Path(load_config(args.config).get("results_dir", "results"))
+    store, invocations, runs = rebuild(results, getattr(args, "db", None))
+    print(f"rebuilt {store.path} from the records under {results}: {invocations} invocations, {runs} runs")
+    return 0
+
+
 def _command_text(argv: list[str], width: int = 80) -> str:
     text = " ".join([Path(argv[0]).name, *argv[1:]]) if argv else ""
     return text if len(text) <= width else text[:width - 3] + "..."
@@ -309,7 +320,7 @@ def add_commands(commands, add_config_argument) -> None:
                       help="also show parameters that only vary with the fidelity")
     add_db(runs)
     runs.set_defaults(handler=_run_errors(command_runs))
-    sub = runs.add_subparsers(dest="runs_command", metavar="{compare,invocations}")
+    sub = runs.add_subparsers(dest="runs_command", metavar="{compare,invocations,rebuild}")
     compare = sub.add_parser("compare", help="show the parameters, switches and metrics that differ",
                              description="Show only the parameters, switches and metrics that differ between "
                                          "two runs (ids from `thesis-repro runs`).")
@@ -323,3 +334,12 @@ def add_commands(commands, add_config_argument) -> None:
     invocations.add_argument("--format", choices=("table", "json"), default=argparse.SUPPRESS, help="output format")
     add_db(invocations, subcommand=True)
     invocations.set_defaults(handler=_run_errors(command_invocations))
+    rebuild_parser = sub.add_parser(
+        "rebuild", help="recreate the tracking store from the run and invocation records",
+        description="Recreate the tracking store from the files alone: the run records beside the case files "
+                    "(results/**/runs/**/*.json) and the invocation records (results/tracking/invocations/). "
+                    "The old store is replaced once the new one is complete.")
+    rebuild_parser.add_argument("--results", type=Path, default=None, metavar="DIR",
+                                help="results directory (default: the config's results_dir)")
+    add_db(rebuild_parser, subcommand=True)
+    rebuild_parser.set_defaults(handler=_run_errors(command_rebuild))

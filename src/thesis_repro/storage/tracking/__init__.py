@@ -50,8 +50,8 @@ from thesis_repro.storage.tracking.case import (
     track,
     workflow_finished,
     workflow_started,
-    workflow_store,
 )
+from thesis_repro.storage.tracking.rows import file_sha256
 from thesis_repro.storage.tracking.store import (
     DB_ENV,
     DB_FILE_NAME,
@@ -60,7 +60,6 @@ from thesis_repro.storage.tracking.store import (
     Store,
     data_sha256,
     default_db_path,
-    file_sha256,
 )
 
 __all__ = [
@@ -83,5 +82,4 @@ __all__ = [
     "track",
     "workflow_finished",
     "workflow_started",
-    "workflow_store",
 ]

@@ -11,7 +11,9 @@ from pathlib import Path
 
 from thesis_repro.errors import TrackingError
 from thesis_repro.storage.tracking.analysis import case_metrics
-from thesis_repro.storage.tracking.store import DB_ENV, INVOCATION_ENV, Store, data_sha256, default_db_path, file_sha256
+from thesis_repro.storage.tracking.records import load_records, write_invocation_record
+from thesis_repro.storage.tracking.rows import file_sha256, finished_values, started_row, stopped_values
+from thesis_repro.storage.tracking.store import DB_ENV, INVOCATION_ENV, Store, data_sha256, default_db_path
 
 # --------------------------------------------------------------------------------------------
 # Tracking one case (used by thesis_repro.execution.run_cases)
@@ -22,10 +24,16 @@ class CaseRun:
     """Tracking of one case: ``with track(store, case, output) as run:`` simulate, then
     :meth:`measured` (metrics and data hash, before anything is written), write the file,
     then :meth:`written`. An exception inside the block records the run as ``diverged`` or
-    ``failed`` and propagates. With ``store=None`` every method does nothing."""
+    ``failed`` and propagates.
+
+    The run's complete row is kept either way (:meth:`record`: what the workflow's jobs put
+    into the run record beside the case file, for the head node to load); with a ``store``
+    it is also written to the store as the run goes (a local run)."""
 
     def __init__(self, store: Store | None, case: dict, output: Path | str):
         self.store, self.case, self.output = store, case, output
+        invocation = os.environ.get(INVOCATION_ENV)
+        self.row = started_row(case, output, int(invocation) if invocation and invocation.isdigit() else None)
         self.run_id: int | None = None
         self.metrics: dict[str, float] = {}
         self.settings: dict | None = None
@@ -43,18 +51,25 @@ class CaseRun:
     def measured(self, result, dataset) -> None:
         """Compute the run's metrics and data hash from the dataset about to be written."""
         self._result = result
-        if self.store is not None:
-            self.metrics, self.settings = case_metrics(self.case, result, dataset)
-            self.data_hash = data_sha256(dataset)
+        self.metrics, self.settings = case_metrics(self.case, result, dataset)
+        self.data_hash = data_sha256(dataset)
 
     def written(self, path: Path | str) -> None:
         """Record the finished run with its output file (path and SHA-256)."""
         self._done = True
+        self.row.update(finished_values(self._result, path, time.perf_counter() - self._start, self.data_hash))
         if self.store is not None:
             self.store.finish_run(self.run_id, self._result, path, self.metrics, self.settings,
                                   time.perf_counter() - self._start, self.data_hash)
 
+    def record(self) -> dict:
+        """The run as its run record carries it: ``row`` (the store's columns), ``metrics``
+        (band statistics, inch) and ``metric_settings``."""
+        return {"row": dict(self.row), "metrics": dict(self.metrics), "metric_settings": self.settings}
+
     def __exit__(self, kind, error, traceback) -> bool:
+        if error is not None and not self._done:
+            self.row.update(stopped_values(error, time.perf_counter() - self._start))
         if error is not None and self.store is not None and self.run_id is not None and not self._done:
             try:
                 self.store.fail_run(self.run_id, error, time.perf_counter() - self._start)
@@ -79,33 +94,36 @@ def environment_store() -> Store | None:
     return Store(named, int(invocation) if invocation and invocation.isdigit() else None)
 
 
-def workflow_store(settings: dict) -> Store:
-    """The store of a workflow job: ``$THESIS_REPRO_TRACKING_DB`` (set by the ``onstart``
-    handler) or ``{results_dir}/tracking.sqlite`` relative to the working directory."""
-    return environment_store() or Store(default_db_path(settings.get("results_dir", "results")))
-
-
 # --------------------------------------------------------------------------------------------
 # Workflow invocations (Snakemake onstart / onsuccess / onerror)
 # --------------------------------------------------------------------------------------------
 
 
+#: The invocation this process (the Snakemake head process) started: (store, results_dir).
+_HEAD: dict = {}
+
+
 def workflow_started(settings: dict, log_path: str | None = None) -> int:
-    """Record a workflow invocation (Snakemake ``onstart``) and export the store and the
-    invocation id to the jobs (``THESIS_REPRO_TRACKING_DB``, ``THESIS_REPRO_INVOCATION_ID``)."""
-    store = Store(default_db_path(settings.get("results_dir", "results")).resolve())
+    """Record a workflow invocation (Snakemake ``onstart``, on the head node) in
+    ``{results_dir}/tracking.sqlite`` and in its invocation record, and export its id to the
+    jobs (``THESIS_REPRO_INVOCATION_ID``); the jobs record their runs in their run records."""
+    results_dir = Path(settings.get("results_dir", "results")).resolve()
+    store = Store(default_db_path(results_dir))
     invocation = store.start_invocation(sys.argv, Path.cwd(), settings, log_path=log_path)
-    os.environ[DB_ENV] = str(store.path)
+    write_invocation_record(store, results_dir, invocation)
     os.environ[INVOCATION_ENV] = str(invocation)
+    _HEAD.update(store=Store(store.path, invocation), results_dir=results_dir)
     return invocation
 
 
 def workflow_finished(status: str, log_path: str | None = None) -> None:
-    """Record the end of the invocation started by :func:`workflow_started` (Snakemake
-    ``onsuccess``: ``ok``; ``onerror``: ``failed``, with the failed runs as the error)."""
-    store = environment_store()
-    if store is None or store.invocation_id is None:
+    """Load the jobs' run records into the store and record the end of the invocation started
+    by :func:`workflow_started` (Snakemake ``onsuccess``: ``ok``; ``onerror``: ``failed``,
+    with the failed runs as the error)."""
+    if not _HEAD:
         return
+    store, results_dir = _HEAD["store"], _HEAD["results_dir"]
+    load_records(store, results_dir)
     error = None
     if status != "ok":
         failed = [run for run in store.runs(invocation=store.invocation_id) if run["status"] not in ("ok", "running")]
@@ -113,6 +131,7 @@ def workflow_finished(status: str, log_path: str | None = None) -> None:
                  f"{run['error']}" for run in failed]
         error = "; ".join(lines) or "a job failed or the workflow was interrupted (see the log)"
     store.finish_invocation(store.invocation_id, status, error, log_path)
+    write_invocation_record(store, results_dir, store.invocation_id)
 
 
 def feeding_runs(store: Store, paths) -> dict[str, dict | None]:

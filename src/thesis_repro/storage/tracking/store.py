@@ -16,9 +16,16 @@ from pathlib import Path
 
 import numpy as np
 
-from thesis_repro.config.case import config_hash
-from thesis_repro.errors import ConfigError, DivergenceError, TrackingError
-from thesis_repro.storage.provenance import code_version, host, package_versions
+from thesis_repro.errors import ConfigError, TrackingError
+from thesis_repro.storage.tracking.rows import (
+    as_json,
+    finished_values,
+    log_text,
+    now,
+    started_invocation_row,
+    started_row,
+    stopped_values,
+)
 
 #: File name of the store inside the results directory.
 DB_FILE_NAME = "tracking.sqlite"
@@ -29,7 +36,7 @@ INVOCATION_ENV = "THESIS_REPRO_INVOCATION_ID"
 #: How long a writer waits for another one's lock before giving up [s].
 BUSY_TIMEOUT_S = 60.0
 #: Version of the store's tables (``PRAGMA user_version``).
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 #: Run statuses; ``interrupted`` is derived (a ``running`` row whose process is gone).
 STATUSES: tuple[str, ...] = ("running", "ok", "failed", "diverged", "interrupted")
 #: Unit of the band statistics (FFT amplitude of a displacement, not divided by N).
@@ -83,8 +90,11 @@ CREATE TABLE IF NOT EXISTS runs (
     diverged_time_s REAL,
     output_path TEXT,
     output_sha256 TEXT,
-    data_sha256 TEXT
+    data_sha256 TEXT,
+    run_uid TEXT,
+    slurm_job_id TEXT
 );
+CREATE UNIQUE INDEX IF NOT EXISTS runs_by_uid ON runs (run_uid);
 CREATE INDEX IF NOT EXISTS runs_by_case ON runs (design, fidelity, rpm);
 CREATE INDEX IF NOT EXISTS runs_by_output ON runs (output_path);
 CREATE TABLE IF NOT EXISTS metrics (
@@ -97,40 +107,15 @@ CREATE TABLE IF NOT EXISTS metrics (
     PRIMARY KEY (run_id, name)
 );
 """
+#: Version 1 stores gain the run's unique id and Slurm job id (version 2).
+_MIGRATION_FROM_1 = "ALTER TABLE runs ADD COLUMN run_uid TEXT;\nALTER TABLE runs ADD COLUMN slurm_job_id TEXT;\n"
 
 
-
-
-def _now() -> str:
-    """Current UTC time, ISO 8601 with milliseconds."""
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
-
-
-def _json(value) -> str:
-    return json.dumps(value, sort_keys=True, default=str)
-
-
-def _log_text(log) -> str | None:
-    """A log file name, or several (Snakemake passes a list) joined by ", "."""
-    if log is None:
-        return None
-    if isinstance(log, (list, tuple)):
-        return ", ".join(map(str, log)) or None
-    return str(log)
 
 
 # --------------------------------------------------------------------------------------------
 # Content hashes
 # --------------------------------------------------------------------------------------------
-
-
-def file_sha256(path: Path | str) -> str:
-    """SHA-256 (hex) of a file's bytes."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        for block in iter(lambda: handle.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def data_sha256(dataset) -> str:
@@ -146,7 +131,7 @@ def data_sha256(dataset) -> str:
         values = np.asarray(dataset[name].values)
         digest.update(f"{name}|{values.dtype.str}|{values.shape}|".encode())
         if values.dtype.kind in "OUS":
-            digest.update(_json(values.tolist()).encode())
+            digest.update(as_json(values.tolist()).encode())
         else:
             digest.update(np.ascontiguousarray(values).tobytes())
     return digest.hexdigest()
@@ -217,10 +202,11 @@ class Store:
                 raise TrackingError(f"{self.path}: tracking store version {version} is newer than this code "
                                     f"({SCHEMA_VERSION})")
             if version < SCHEMA_VERSION:
-                if not create:
+                if not create and version == 0:
                     raise TrackingError(f"{self.path}: not a thesis-repro tracking store (no tables)")
-                connection.executescript(f"BEGIN IMMEDIATE;\n{_SCHEMA}\nPRAGMA user_version = {SCHEMA_VERSION};\n"
-                                         f"COMMIT;")
+                migration = _MIGRATION_FROM_1 if version == 1 else ""
+                connection.executescript(f"BEGIN IMMEDIATE;\n{migration}{_SCHEMA}\n"
+                                         f"PRAGMA user_version = {SCHEMA_VERSION};\nCOMMIT;")
         except sqlite3.Error as error:
             connection.close()
             raise TrackingError(f"{self.path}: tracking store: {error}") from None
@@ -259,14 +245,6 @@ class Store:
             connection.close()
 
     @staticmethod
-    def _provenance() -> dict:
-        code = code_version()
-        machine = host()
-        return {"git_commit": code["git_commit"], "git_dirty": int(bool(code["git_dirty"])),
-                "package_versions": _json(package_versions()), "host": _json(machine),
-                "hostname": machine["hostname"], "pid": os.getpid()}
-
-    @staticmethod
     def _insert(connection, table: str, row: dict) -> int:
         names = ", ".join(row)
         marks = ", ".join("?" for _ in row)
@@ -276,26 +254,42 @@ class Store:
 
     def start_run(self, case: dict, output: Path | str | None = None) -> int:
         """Record a case about to be simulated (status ``running``); returns its run id."""
-        row = {"invocation_id": self.invocation_id, "design": case["design"], "fidelity": case["fidelity"],
-               "rpm": float(case["rpm"]), "config_json": _json(case), "config_hash": config_hash(case),
-               **self._provenance(), "started_at": _now(), "status": "running",
-               "output_path": str(Path(output).resolve()) if output is not None else None}
         with self._write() as connection:
-            return self._insert(connection, "runs", row)
+            return self._insert(connection, "runs", started_row(case, output, self.invocation_id))
 
     def finish_run(self, run_id: int, result, output: Path | str, metrics: dict | None = None,
                    settings: dict | None = None, elapsed_s: float | None = None, data_hash: str | None = None) -> None:
         """Record a finished case: timings, the window status, the output file and its
         content hash, and its metrics (band statistics, inch) with their ``settings``."""
-        output = Path(output)
-        values = {"ended_at": _now(), "elapsed_s": elapsed_s, "wall_time_s": float(result.wall_time_s),
-                  "n_steps": int(result.n_steps), "us_per_step": float(result.us_per_step), "status": "ok",
-                  "window_status": result.status, "output_path": str(output.resolve()),
-                  "output_sha256": file_sha256(output), "data_sha256": data_hash}
+        values = finished_values(result, output, elapsed_s, data_hash)
         assignments = ", ".join(f"{name} = ?" for name in values)
         with self._write() as connection:
             connection.execute(f"UPDATE runs SET {assignments} WHERE id = ?", (*values.values(), run_id))
             self._insert_metrics(connection, run_id, metrics or {}, settings)
+
+    def insert_run(self, row: dict, metrics: dict | None = None, settings: dict | None = None) -> int | None:
+        """Insert a complete run row (from a run record) with its metrics; returns its id, or
+        None when a run with the same ``run_uid`` is already in the store (loading twice adds nothing)."""
+        with self._write() as connection:
+            if connection.execute("SELECT 1 FROM runs WHERE run_uid = ?", (row["run_uid"],)).fetchone():
+                return None
+            run_id = self._insert(connection, "runs", {k: v for k, v in row.items() if k != "id"})
+            self._insert_metrics(connection, run_id, metrics or {}, settings)
+            return run_id
+
+    def insert_invocation(self, row: dict) -> None:
+        """Insert or replace an invocation row with its own id (rebuilding from its record)."""
+        names = ", ".join(row)
+        with self._write() as connection:
+            connection.execute(f"INSERT OR REPLACE INTO invocations ({names}) VALUES ({', '.join('?' for _ in row)})",
+                               tuple(row.values()))
+
+    def invocation_row(self, invocation_id: int) -> dict:
+        """The stored row of one invocation, as written (for its record file)."""
+        rows = self._read("SELECT * FROM invocations WHERE id = ?", (invocation_id,))
+        if not rows:
+            raise TrackingError(f"{self.path}: no invocation {invocation_id}")
+        return rows[0]
 
     def record_metrics(self, run_id: int, metrics: dict[str, float], settings: dict | None = None,
                        unit: str = METRIC_UNIT) -> None:
@@ -305,23 +299,17 @@ class Store:
 
     @staticmethod
     def _insert_metrics(connection, run_id, metrics, settings, unit=METRIC_UNIT) -> None:
-        stamp = _now()
+        stamp = now()
         connection.executemany(
-            "INSERT OR REPLACE INTO metrics (run_id, name, value, unit, settings, recorded_at) VALUES (?, ?, ?, ?, ?, ?)",
-            [(run_id, name, float(value), unit, _json(settings) if settings else None, stamp)
+            "INSERT OR REPLACE INTO metrics (run_id, name, value, unit, settings, recorded_at) "
+            "VALUES (?, ?, ?, ?, ?, ?)",
+            [(run_id, name, float(value), unit, as_json(settings) if settings else None, stamp)
              for name, value in metrics.items()])
 
     def fail_run(self, run_id: int, error: BaseException, elapsed_s: float | None = None) -> None:
         """Record a case that stopped: ``diverged`` (a :class:`DivergenceError`, with its
         step and time [s]) or ``failed`` (anything else, including an interruption)."""
-        diverged = isinstance(error, DivergenceError)
-        text = str(error) or type(error).__name__
-        if isinstance(error, KeyboardInterrupt):
-            text = "interrupted (SIGINT)"
-        values = {"ended_at": _now(), "elapsed_s": elapsed_s, "status": "diverged" if diverged else "failed",
-                  "error": f"{type(error).__name__}: {text}",
-                  "diverged_step": getattr(error, "step", None) if diverged else None,
-                  "diverged_time_s": getattr(error, "time_s", None) if diverged else None}
+        values = stopped_values(error, elapsed_s)
         assignments = ", ".join(f"{name} = ?" for name in values)
         with self._write() as connection:
             connection.execute(f"UPDATE runs SET {assignments} WHERE id = ?", (*values.values(), run_id))
@@ -379,12 +367,9 @@ class Store:
     def start_invocation(self, command: list[str], workdir: Path | str, config: dict | None = None,
                          kind: str = "snakemake", log_path: str | None = None) -> int:
         """Record a workflow invocation that starts now (status ``running``); returns its id."""
-        row = {"kind": kind, "command": _json(list(command)), "workdir": str(workdir),
-               "config_json": _json(config) if config is not None else None,
-               "config_hash": hashlib.sha256(_json(config).encode()).hexdigest() if config is not None else None,
-               **self._provenance(), "started_at": _now(), "status": "running", "log_path": _log_text(log_path)}
         with self._write() as connection:
-            return self._insert(connection, "invocations", row)
+            return self._insert(connection, "invocations", started_invocation_row(command, workdir, config, kind,
+                                                                                  log_path))
 
     def finish_invocation(self, invocation_id: int, status: str, error: str | None = None,
                           log_path: str | None = None) -> None:
@@ -398,10 +383,10 @@ class Store:
             wall = (_dt.datetime.now(_dt.timezone.utc) - _dt.datetime.fromisoformat(started[0])).total_seconds()
             connection.execute("UPDATE invocations SET ended_at = ?, wall_time_s = ?, status = ?, error = ?, "
                                "log_path = COALESCE(?, log_path) WHERE id = ?",
-                               (_now(), wall, status, error, _log_text(log_path), invocation_id))
+                               (now(), wall, status, error, log_text(log_path), invocation_id))
             connection.execute("UPDATE runs SET status = 'interrupted', ended_at = ?, error = COALESCE(error, "
                                "'interrupted: the workflow ended while the case was running') "
-                               "WHERE invocation_id = ? AND status = 'running'", (_now(), invocation_id))
+                               "WHERE invocation_id = ? AND status = 'running'", (now(), invocation_id))
 
     def invocations(self) -> list[dict]:
         """Recorded invocations (oldest first); ``status`` reads ``interrupted`` for a
