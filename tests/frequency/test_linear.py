@@ -24,21 +24,33 @@ from thesis_repro.model.absorbers.base import (
     COUPLING_VOIGT_LISTING,
 )
 from thesis_repro.solver import kernel
+from thesis_repro.solver.batch import lane_slots
 from thesis_repro.solver.inputs import kernel_inputs
 
 TOLERANCE = 1e-12  # relative; measured agreement is 1e-16 … 1e-15
 
 
 def kernel_step(inputs, q, u):
-    """One RK4 step of the kernel from (q, u) with the piston forces off."""
-    q, u = q.copy(), u.copy()
+    """One RK4 step of the kernel (the batch of one of the case's structure) from (q, u), with
+    the piston forces off (zero torque)."""
+    couplings = inputs.coupling_rows
+    count = kernel.coefficient_count(inputs.n_points, inputs.n_dof, len(couplings))
+    spec = kernel.Spec(float32=inputs.dtype == np.float32, lanes=1, n_points=inputs.n_points, n_dof=inputs.n_dof,
+                       integer_moments=bool(inputs.case["switches"]["integer_moments"]), division="exact",
+                       shared_force=True, piston_points=tuple(int(p) for p in inputs.piston_points),
+                       couplings=couplings, slots=(("l",),) * count)  # as a batch of one: every value per lane
+    buffer = kernel.new_buffer(spec)
+    kernel.fill_lane(spec, buffer, 0, lane_slots(inputs, inputs.n_dof, couplings), q, u)
+    solver = inputs.case["solver"]
+    settings = kernel.Settings(solver["dt"], 0.5, 2.0, 6.0, solver["t_start"], 60.0, solver["dt"], solver["t_start"],
+                               False, False, 1, 0)
+    no_force = inputs.force_params._replace(max_torque=0.0, small_force=0.0)
     n_dof = q.shape[0]
-    options = inputs.options._replace(max_steps=1, n_samples=1)
-    kernel.integrate(q, u, inputs.chain, inputs.dof_inertia, inputs.couplings, inputs.coef,
-                     inputs.force_params, np.zeros(0, np.int64), np.zeros(0), inputs.settings, options,
-                     inputs.dt_exact, inputs.t_start_exact, np.zeros((1, n_dof)), np.zeros(1),
-                     np.zeros(1, np.int64))
-    return q, u
+    out_q, out_u = np.zeros((1, n_dof)), np.zeros((1, n_dof))
+    kernel.integrate(spec, buffer, np.zeros(1, np.int64), np.array([float(inputs.speed)]), inputs.phases, no_force,
+                     settings, np.array([np.inf]), [kernel.Window(0, -1.0, 1e9, 0, 1, 1)], np.zeros((1, n_dof)),
+                     np.zeros(1), np.zeros(1, np.int64), out_q, out_u)
+    return out_q[0], out_u[0]
 
 
 def linear_step(model, q, u, h):
@@ -61,7 +73,7 @@ def step_mismatch(inputs, model, rng):
     worst = 0.0
     for q0, u0 in states:
         qk, uk = kernel_step(inputs, q0, u0)
-        ql, ul = linear_step(model, q0, u0, inputs.dt_exact)
+        ql, ul = linear_step(model, q0, u0, inputs.case["solver"]["dt"])
         for kernel_value, linear_value, start in ((qk, ql, q0), (uk, ul, u0)):
             increment = linear_value - start
             worst = max(worst, np.max(np.abs((kernel_value - start) - increment)) / np.max(np.abs(increment)))

@@ -11,6 +11,8 @@ The output window:
 
 from __future__ import annotations
 
+import copy
+import json
 import math
 from typing import NamedTuple
 
@@ -44,16 +46,20 @@ def window_steps(case: dict) -> tuple[int, int]:
     return 0, 2 * end_steps + 10 * every
 
 
-class KernelInputs(NamedTuple):
-    """Everything :func:`thesis_repro.solver.kernel.integrate` needs for one case, in the working
-    dtype (float32 for the thesis fidelity, float64 otherwise) unless noted.
+#: Solver settings that only shape a case's output window: cases that differ only in these
+#: share one trajectory (:func:`trajectory_key`).
+WINDOW_KEYS = ("t_skip", "window", "n_samples", "revolutions")
 
-    The same arrays feed the RK4 kernel and the linear model
+
+class KernelInputs(NamedTuple):
+    """What the RK4 kernel needs of one case, in the working dtype (float32 for the thesis
+    fidelity, float64 otherwise) unless noted. The same arrays feed the lane-batched kernel
+    (:mod:`thesis_repro.solver.batch`) and the linear model
     (:func:`thesis_repro.frequency.linear.from_kernel_inputs`).
     """
 
-    q: np.ndarray               # (n_dof,) initial positions: displacements [in], rotations [rad]
-    u: np.ndarray               # (n_dof,) initial rates [in/s, rad/s]
+    case: dict                  # the effective case configuration
+    dtype: type                 # np.float32 or np.float64
     chain: np.ndarray           # (CHAIN_ROWS, n) chain matrix (rows: thesis_repro.solver.kernel)
     dof_inertia: np.ndarray     # (n_dof,) mass [lbf·s²/in] or rotary inertia [lbf·in·s²] per DOF
     couplings: np.ndarray       # (n_couplings, 4) int64: kind, dof_a, dof_b, dof_c
@@ -61,10 +67,33 @@ class KernelInputs(NamedTuple):
     force_params: ForceParameters  # the Force subroutine's constants
     piston_points: np.ndarray   # (n_pistons,) int64, 0-based chain points loaded by a piston
     phases: np.ndarray          # (n_pistons,) firing phase of each piston [rad]
-    settings: kernel.Settings   # integration settings (s, in, rev/min)
-    options: kernel.Options     # integer options and switches
-    dt_exact: float             # RK4 step [s], float64 (exact clock without time_drift)
-    t_start_exact: float        # start time [s], float64
+    speed: np.floating          # engine speed [rev/min]
+    amplitude_limit: np.floating  # a norm of the positions beyond this is a divergence [in or rad]
+    window: tuple               # t_skip [s], t_end [s], first_sample_step, n_samples, max_steps
+    time_base: tuple            # what the lanes of one batch must share (dtype, switches, dt, sampling, excitation)
+
+    @property
+    def n_points(self) -> int:
+        """Chain points of the case."""
+        return int(self.chain.shape[1])
+
+    @property
+    def n_dof(self) -> int:
+        """DOFs of the case (2 n + extra)."""
+        return int(self.dof_inertia.shape[0])
+
+    @property
+    def coupling_rows(self) -> tuple:
+        """The coupling elements as hashable (kind, dof_a, dof_b, dof_c) tuples."""
+        return tuple(tuple(int(v) for v in row) for row in self.couplings)
+
+
+def trajectory_key(case: dict) -> str:
+    """Identity of a case's trajectory: its configuration without the window-only solver keys."""
+    trajectory = copy.deepcopy(case)
+    for key in WINDOW_KEYS:
+        trajectory["solver"].pop(key, None)
+    return json.dumps(trajectory, sort_keys=True, default=str)
 
 
 def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
@@ -77,7 +106,6 @@ def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
                              crank_web_masses=switches["crank_web_masses"])
     assembly = assemble(model, case["absorber"], switches, case["rpm"])
     chain = assembly.chain
-    n = chain.n_points
     extra_inertia = np.asarray(assembly.extra_inertia, dtype=dtype)
     dof_inertia = np.concatenate([chain.mass, chain.inertia, extra_inertia]).astype(dtype)
     force_params = force_parameters(case["model"]["excitation"], dtype, listing_pi=listing_pi)
@@ -89,22 +117,17 @@ def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
     for row, c in enumerate(couplings):
         coef[row, :len(c.coefficients)] = [dtype(v) for v in c.coefficients]
     first_step, max_steps = window_steps(case)
-    settings = kernel.Settings(
-        f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
-        f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
-        f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
-        f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
-    )
-    options = kernel.Options(
-        int(solver["sample_every"]), int(solver["sample_offset"]), int(first_step),
-        int(solver["n_samples"]), int(max_steps), bool(switches["integer_moments"]),
-        bool(switches["time_drift"]), bool(switches["first_stage_zero_force"]),
-    )
-    n_dof = 2 * n + extra_inertia.shape[0]
+    window = (f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
+              f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
+              int(first_step), int(solver["n_samples"]), int(max_steps))
+    time_base = (bool(switches["float32"]), bool(switches["integer_moments"]), bool(switches["time_drift"]),
+                 bool(switches["first_stage_zero_force"]), float(solver["dt"]), float(solver["t_start"]),
+                 int(solver["sample_every"]), int(solver["sample_offset"]),
+                 tuple(float(v) for v in force_params), tuple(int(p) for p in piston_points),
+                 tuple(float(p) for p in phases))
     return KernelInputs(
-        q=np.zeros(n_dof, dtype=dtype), u=np.zeros(n_dof, dtype=dtype), chain=kernel.chain_matrix(chain),
-        dof_inertia=dof_inertia,
-        couplings=coupling_index, coef=coef, force_params=force_params,
-        piston_points=piston_points, phases=phases, settings=settings, options=options,
-        dt_exact=float(solver["dt"]), t_start_exact=float(solver["t_start"]),
+        case=case, dtype=dtype, chain=kernel.chain_matrix(chain), dof_inertia=dof_inertia,
+        couplings=coupling_index, coef=coef, force_params=force_params, piston_points=piston_points,
+        phases=phases, speed=f(case["rpm"]), amplitude_limit=f(solver["amplitude_limit"]), window=window,
+        time_base=time_base,
     ), assembly

@@ -31,7 +31,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import config_hash
-from thesis_repro.solver.simulate import SimulationResult
+from thesis_repro.solver.result import SimulationResult
 from thesis_repro.storage.provenance import code_version, host, package_versions
 
 FORMAT_VERSION = "1"
