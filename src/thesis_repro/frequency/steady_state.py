@@ -24,11 +24,12 @@ reach 111 kHz. With the default 50 kHz the band statistics are within 2.1e-5 of 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import xarray as xr
 from numba import njit
-from scipy.signal import czt
+from scipy.signal import CZT
 
 from thesis_repro.config.case import case_config
 from thesis_repro.frequency.force_series import MAX_HARMONICS, force_series
@@ -46,8 +47,11 @@ STEADY_FIDELITY = "corrected"
 class HarmonicSolver:
     """(−ω² M + i ω C + K)⁻¹ B for some output DOFs, by modal superposition.
 
-    Built once per linear model (one eigendecomposition of the state matrix); each call
-    then costs O(n_modes × n_frequencies), in a compiled loop (small complex matrix
+    Built once per linear model (one eigendecomposition of the state matrix). The response
+    is computed in two compiled steps: the modal loads G = V⁻¹ [0; M⁻¹ (B | f)] · loads, which
+    do not depend on the frequencies (the force series does not depend on the speed), then
+    Σ_j V_q[o, j] G[j] / (iω − λ_j), O(n_out × n_modes) per frequency. Both loops run over
+    contiguous frequency rows, so the compiler vectorises them (small complex matrix
     products through a multi-threaded BLAS are slow on a busy two-core machine).
     """
 
@@ -64,6 +68,23 @@ class HarmonicSolver:
         self._modal_inputs = np.ascontiguousarray(np.linalg.solve(vectors, rates))  # V⁻¹ [0; M⁻¹ (B | f)]
         self._outputs = np.ascontiguousarray(vectors[dofs])
 
+    def modal_loads(self, loads) -> np.ndarray:
+        """G (n_modes, n_freq) [1/s per unit of Q] of ``loads`` (n_pistons + 1, n_freq): the
+        complex rod-force amplitudes of each piston [lbf], then the multiple of f_const."""
+        return _modal_loads(self._modal_inputs, np.ascontiguousarray(loads, dtype=np.complex128))
+
+    def modal_response(self, omega, modal_loads) -> np.ndarray:
+        """Complex amplitudes Q [in or rad] (n_out, n_freq) for the modal loads ``modal_loads``
+        (n_modes, ≥ n_freq; the first n_freq columns are used) at the angular frequencies
+        ``omega`` (n_freq,) [rad/s]."""
+        omega = np.ascontiguousarray(omega, dtype=np.float64)
+        modal_loads = np.ascontiguousarray(modal_loads, dtype=np.complex128)
+        if modal_loads.shape != (self.eigenvalues.shape[0], modal_loads.shape[1]) \
+                or modal_loads.shape[1] < omega.shape[0]:
+            raise ValueError(f"modal_loads: need ({self.eigenvalues.shape[0]}, >= {omega.shape[0]}), "
+                             f"got {modal_loads.shape}")
+        return _modal_response(self._outputs, modal_loads, self.eigenvalues, omega)
+
     def response(self, omega, piston_forces, constant: bool = False) -> np.ndarray:
         """Complex amplitudes Q [in or rad] of the output DOFs, (n_out, n_freq).
 
@@ -73,22 +94,54 @@ class HarmonicSolver:
         omega = np.ascontiguousarray(omega, dtype=np.float64)
         static = (omega == 0) if constant else np.zeros(omega.shape, dtype=bool)
         loads = np.vstack([np.asarray(piston_forces, dtype=np.complex128), static[None, :]])
-        return _modal_sum(self._outputs, self._modal_inputs, self.eigenvalues, omega, loads)
+        return self.modal_response(omega, self.modal_loads(loads))
 
 
-@njit(cache=True)
-def _modal_sum(outputs, modal_inputs, eigenvalues, omega, loads):
-    """Σ_j outputs[o, j] (modal_inputs[j] · loads[:, f]) / (i ω_f − λ_j), (n_out, n_freq)."""
+@njit(cache=True, error_model="numpy")
+def _add_product(out, weight, values):
+    """out[f] += weight · values[f] for f < len(out) (complex, in place; values may be longer)."""
+    for f in range(out.shape[0]):
+        out[f] += weight * values[f]
+
+
+@njit(cache=True, error_model="numpy")
+def _divide_by_pole(out, numerator, omega, eigenvalue):
+    """out[f] = numerator[f] / (i ω_f − λ), with the arithmetic of numba's (CPython's) complex
+    division (Smith's scaling by the larger part of the denominator), written without
+    branches so that the loop vectorises; the denominator is never zero for λ ≠ i ω_f."""
+    minus_real = 0.0 - eigenvalue.real
+    for f in range(out.shape[0]):
+        re, im = numerator[f].real, numerator[f].imag
+        d_im = omega[f] - eigenvalue.imag
+        by_real = abs(minus_real) >= abs(d_im)
+        ratio = (d_im if by_real else minus_real) / (minus_real if by_real else d_im)
+        scale = (minus_real + d_im * ratio) if by_real else (minus_real * ratio + d_im)
+        out[f] = complex(((re + im * ratio) if by_real else (re * ratio + im)) / scale,
+                         ((im - re * ratio) if by_real else (im * ratio - re)) / scale)
+
+
+@njit(cache=True, error_model="numpy")
+def _modal_loads(modal_inputs, loads):
+    """G[j, f] = Σ_p modal_inputs[j, p] loads[p, f], (n_modes, n_freq)."""
+    n_modes, n_inputs = modal_inputs.shape
+    result = np.zeros((n_modes, loads.shape[1]), dtype=np.complex128)
+    for j in range(n_modes):
+        for p in range(n_inputs):
+            _add_product(result[j], modal_inputs[j, p], loads[p])
+    return result
+
+
+@njit(cache=True, error_model="numpy")
+def _modal_response(outputs, modal_loads, eigenvalues, omega):
+    """Σ_j outputs[o, j] modal_loads[j, f] / (i ω_f − λ_j), (n_out, n_freq); modal_loads may
+    have more columns than ω has frequencies (the first ones are used)."""
     n_out, n_modes = outputs.shape
     result = np.zeros((n_out, omega.shape[0]), dtype=np.complex128)
-    for f in range(omega.shape[0]):
-        for j in range(n_modes):
-            load = 0j
-            for p in range(loads.shape[0]):
-                load += modal_inputs[j, p] * loads[p, f]
-            amplitude = load / (1j * omega[f] - eigenvalues[j])
-            for o in range(n_out):
-                result[o, f] += outputs[o, j] * amplitude
+    amplitude = np.empty(omega.shape[0], dtype=np.complex128)
+    for j in range(n_modes):
+        _divide_by_pole(amplitude, modal_loads[j], omega, eigenvalues[j])
+        for o in range(n_out):
+            _add_product(result[o], outputs[o, j], amplitude)
     return result
 
 
@@ -171,14 +224,28 @@ def _point_dofs(points, n_points: int) -> tuple[tuple[int, ...], np.ndarray]:
     return points, np.array(points) - 1
 
 
-def _harmonics(solver: HarmonicSolver, rpm: float, max_frequency_hz: float):
-    model = solver.model
-    count = harmonic_count(rpm, max_frequency_hz)
+def harmonic_loads(model: LinearModel, count: int) -> np.ndarray:
+    """Loads of the harmonics k = 0 … ``count``, (n_pistons + 1, count + 1): the rod-force
+    amplitude c_k e^{ikφ_p/2} of each piston [lbf], then the multiple of f_const (1 at k = 0).
+    They do not depend on the speed (only ω_k does), so one array serves a whole sweep."""
     k = np.arange(count + 1)
-    omega = k * (np.pi * rpm / 60.0)  # ω_k = k Ω / 2
     series = force_series(model.force_parameters, count)
     forces = series[None, :] * np.exp(0.5j * k[None, :] * model.piston_phases[:, None])
-    return solver.response(omega, forces, constant=True).T, omega
+    return np.vstack([forces, (k == 0)[None, :]])
+
+
+def _harmonics(solver: HarmonicSolver, modal_loads: np.ndarray, rpm: float, count: int):
+    """Q_k (count + 1, n_out) [in or rad] and ω_k = k Ω / 2 [rad/s] at ``rpm`` [rev/min]."""
+    omega = np.arange(count + 1) * (np.pi * rpm / 60.0)
+    return solver.modal_response(omega, modal_loads).T, omega
+
+
+@lru_cache(maxsize=64)
+def _chirp_transform(n_coefficients: int, n_samples: int, ratio: np.complex128) -> CZT:
+    """The chirp z-transform of ``n_coefficients`` to ``n_samples`` points on the ratio
+    ``ratio``; its set-up (chirp and its FFT) is most of its cost and is reused while the
+    speed repeats (every evaluation of a tuning objective has the same speeds)."""
+    return CZT(n_coefficients, m=n_samples, w=ratio, a=1.0)
 
 
 def synthesise(harmonics, omega_1: float, t0: float, step: float, n_samples: int) -> np.ndarray:
@@ -194,12 +261,16 @@ def synthesise(harmonics, omega_1: float, t0: float, step: float, n_samples: int
     turn = 2 * np.pi
     start = np.exp(1j * ((k * ((omega_1 * t0) % turn)) % turn))
     coefficients = harmonics.T * np.where(k == 0, 1.0, 2.0) * start
-    return czt(coefficients, m=n_samples, w=np.exp(1j * ((omega_1 * step) % turn)), a=1.0).real.T
+    ratio = np.exp(1j * ((omega_1 * step) % turn))
+    return _chirp_transform(harmonics.shape[0], int(n_samples), ratio)(coefficients).real.T
 
 
-def _steady_state(solver: HarmonicSolver, case: dict, points, max_frequency_hz: float) -> SteadyState:
+def _steady_state(solver: HarmonicSolver, modal_loads: np.ndarray, case: dict, points,
+                  max_frequency_hz: float) -> SteadyState:
+    """The steady state of ``case`` from the solver of its machine and the modal loads of at
+    least its harmonics (:meth:`HarmonicSolver.modal_loads` of :func:`harmonic_loads`)."""
     rpm = float(case["rpm"])
-    harmonics, omega = _harmonics(solver, rpm, max_frequency_hz)
+    harmonics, omega = _harmonics(solver, modal_loads, rpm, harmonic_count(rpm, max_frequency_hz))
     times = window_times(case)
     step = case["solver"]["sample_every"] * case["solver"]["dt"]
     displacement = synthesise(harmonics, omega[1] if omega.size > 1 else 0.0, times[0], step, times.size)
@@ -217,8 +288,9 @@ def steady_state(case: dict, points=THESIS_POINTS, max_frequency_hz: float = DEF
     check_steady_case(case)
     model = linear_model(case)
     points, dofs = _point_dofs(points, model.n_points)
-    harmonic_count(float(case["rpm"]), max_frequency_hz)
-    return _steady_state(HarmonicSolver(model, dofs), case, points, max_frequency_hz)
+    count = harmonic_count(float(case["rpm"]), max_frequency_hz)
+    solver = HarmonicSolver(model, dofs)
+    return _steady_state(solver, solver.modal_loads(harmonic_loads(model, count)), case, points, max_frequency_hz)
 
 
 def _same_machine(a: LinearModel, b: LinearModel) -> bool:
@@ -228,15 +300,43 @@ def _same_machine(a: LinearModel, b: LinearModel) -> bool:
                                           (a.constant_load, b.constant_load)))
 
 
+def _at_speed(case: dict, rpm: float) -> dict:
+    """``case`` at another speed [rev/min]: cases of one design and fidelity differ only in
+    ``rpm`` (:func:`thesis_repro.config.case.case_config`); the sections are shared, not copied."""
+    return {**case, "rpm": float(rpm)}
+
+
+def _machines(case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
+    """Yield (solver, modal loads) for each speed of ``grid`` [rev/min].
+
+    The speed enters the linear model only through the absorber (the roller's and the
+    elastomer ring's centrifugal stiffness ∝ Ω²). If the models at the lowest and the
+    highest speed are the same, one eigendecomposition and one set of modal loads (of
+    ``loads``, the harmonics of the lowest speed) serve every speed; otherwise each speed
+    gets its own.
+    """
+    lowest, highest = (linear_model(_at_speed(case, rpm)) for rpm in (grid.min(), grid.max()))
+    if _same_machine(lowest, highest):
+        solver = HarmonicSolver(lowest, dofs)
+        modal_loads = solver.modal_loads(loads)
+        for _ in grid:
+            yield solver, modal_loads
+        return
+    for rpm in grid:
+        solver = HarmonicSolver(linear_model(_at_speed(case, rpm)), dofs)
+        yield solver, solver.modal_loads(loads[:, : harmonic_count(float(rpm), max_frequency_hz) + 1])
+
+
 def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ,
           max_order: float = 12.0) -> xr.Dataset:
     """Band statistics and order amplitudes of ``design`` at every speed of ``rpms`` [rev/min].
 
-    The eigendecomposition is reused while the machine does not change with speed (every
-    design but the speed-dependent absorbers). Returns a Dataset with ``sum`` and ``max``
-    (rpm, point) [in] — the thesis's statistics of the corrected window — and
-    ``order_amplitude`` (rpm, order, point) [in] for the half orders 0.5 … ``max_order``
-    (a waterfall / order-tracking plot).
+    The eigendecomposition and the modal loads are computed once when the machine does not
+    change with speed (every design but the speed-dependent absorbers, :func:`_machines`);
+    each speed then costs one compiled modal sum over its harmonics and one chirp
+    z-transform. Returns a Dataset with ``sum`` and ``max`` (rpm, point) [in] — the thesis's
+    statistics of the corrected window — and ``order_amplitude`` (rpm, order, point) [in] for
+    the half orders 0.5 … ``max_order`` (a waterfall / order-tracking plot).
     """
     if design not in config["design_table"]:
         raise ValueError(f"design: {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
@@ -246,22 +346,19 @@ def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_h
     orders = 0.5 * np.arange(1, int(np.floor(2 * max_order)) + 1)
     if orders.size == 0:
         raise ValueError(f"max_order: must be >= 0.5, got {max_order!r}")
+    case = case_config(config, design, float(grid[0]), STEADY_FIDELITY)
+    check_steady_case(case)
     for rpm in (grid.min(), grid.max()):
-        check_steady_case(case_config(config, design, float(rpm), STEADY_FIDELITY))
         if 2 * orders[-1] > harmonic_count(float(rpm), max_frequency_hz):
             raise ValueError(f"max_order: order {orders[-1]:g} lies above max_frequency_hz = "
                              f"{max_frequency_hz:g} Hz at {rpm:g} rev/min")
-    first = linear_model(case_config(config, design, float(grid[0]), STEADY_FIDELITY))
-    point_numbers, dofs = _point_dofs(points, first.n_points)
+    model = linear_model(case)
+    point_numbers, dofs = _point_dofs(points, model.n_points)
+    loads = harmonic_loads(model, harmonic_count(float(grid.min()), max_frequency_hz))
     statistics = {"sum": np.empty((grid.size, len(points))), "max": np.empty((grid.size, len(points)))}
     amplitude = np.empty((grid.size, orders.size, len(points)))
-    solver = HarmonicSolver(first, dofs)
-    for i, rpm in enumerate(grid):
-        case = case_config(config, design, float(rpm), STEADY_FIDELITY)
-        model = linear_model(case)
-        if not _same_machine(solver.model, model):
-            solver = HarmonicSolver(model, dofs)
-        state = _steady_state(solver, case, point_numbers, max_frequency_hz)
+    for i, (rpm, (solver, modal_loads)) in enumerate(zip(grid, _machines(case, grid, dofs, loads, max_frequency_hz))):
+        state = _steady_state(solver, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
         stats = state.statistics()
         for column, point in enumerate(point_numbers):
             statistics["sum"][i, column] = stats[f"sum_{point}"]
