@@ -9,6 +9,7 @@ from thesis_repro.frequency.linear import linear_model
 from thesis_repro.frequency.modal import modes
 from thesis_repro.frequency.steady_state import (
     HarmonicSolver,
+    _divide_by_pole,
     harmonic_count,
     steady_state,
     sweep,
@@ -43,6 +44,19 @@ def test_modal_superposition_solves_the_harmonic_equations(make_case):
         dynamic = -w * w * np.diag(model.mass) + 1j * w * model.damping + model.stiffness
         expected = np.linalg.solve(dynamic, model.piston_load @ forces[:, column])
         np.testing.assert_allclose(got[:, column], expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+
+
+def test_pole_division_is_the_complex_division():
+    """The vectorised n / (iω − λ) has exactly the rounding of complex division (CPython's and
+    numba's algorithm), for denominators with either part the larger."""
+    rng = np.random.default_rng(5)
+    numerator = rng.standard_normal(400) + 1j * rng.standard_normal(400)
+    omega = np.abs(rng.standard_normal(400)) * 10.0 ** rng.integers(-2, 5, 400)
+    for eigenvalue in (-3.0 + 700.0j, -900.0 + 2.0j, -1e-3 + 1e4j):
+        got = np.empty_like(numerator)
+        _divide_by_pole(got, numerator, omega, eigenvalue)
+        expected = [complex(n) / (1j * float(w) - eigenvalue) for n, w in zip(numerator, omega, strict=True)]
+        assert np.array_equal(got, np.array(expected))
 
 
 def test_synthesis_is_the_fourier_sum():

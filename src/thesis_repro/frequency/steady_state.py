@@ -357,7 +357,8 @@ def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_h
     loads = harmonic_loads(model, harmonic_count(float(grid.min()), max_frequency_hz))
     statistics = {"sum": np.empty((grid.size, len(points))), "max": np.empty((grid.size, len(points)))}
     amplitude = np.empty((grid.size, orders.size, len(points)))
-    for i, (rpm, (solver, modal_loads)) in enumerate(zip(grid, _machines(case, grid, dofs, loads, max_frequency_hz))):
+    machines = _machines(case, grid, dofs, loads, max_frequency_hz)
+    for i, (rpm, (solver, modal_loads)) in enumerate(zip(grid, machines, strict=True)):
         state = _steady_state(solver, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
         stats = state.statistics()
         for column, point in enumerate(point_numbers):
