@@ -8,8 +8,9 @@ from pathlib import Path
 
 from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.errors import DivergenceError
+from thesis_repro.solver.batch import COMPILE_SECONDS
 from thesis_repro.solver.inputs import window_steps
-from thesis_repro.solver.simulate import simulate
+from thesis_repro.solver.simulate import divergence_error, simulate_many
 from thesis_repro.storage.layout import record_path, rpm_label
 from thesis_repro.storage.netcdf import result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
@@ -28,7 +29,9 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
 
 
 def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False) -> list[Path]:
-    """Simulate each case and write it atomically to the matching output path.
+    """Simulate the cases together (:func:`thesis_repro.solver.simulate.simulate_many`: lane
+    batches, one trajectory for cases that differ only in their window) and write each one
+    atomically to the matching output path.
 
     Prints one progress line per case to ``log`` (default: the current ``sys.stderr``).
     With a tracking ``store`` (:class:`thesis_repro.storage.tracking.Store`, e.g. the one
@@ -46,14 +49,20 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     if len(cases) != len(outputs):
         raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
     log = sys.stderr if log is None else log
+    start = time.perf_counter()
+    print(f"simulating {len(cases)} case(s) together (lane batches) ...", file=log, flush=True)
+    compiled = len(COMPILE_SECONDS)
+    results = simulate_many(cases)  # one integration per trajectory, lanes batched
+    compile_s = sum(COMPILE_SECONDS[compiled:])
+    print(f"integrated {len(cases)} case(s) in {time.perf_counter() - start - compile_s:.1f} s "
+          f"(+ {compile_s:.1f} s compiling or loading the kernels)", file=log, flush=True)
     written = []
-    for index, (case, output) in enumerate(zip(cases, outputs), start=1):
+    for index, (case, output, result) in enumerate(zip(cases, outputs, results), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
-        print(f"{label}: simulating ...", file=log, flush=True)
-        start = time.perf_counter()
         try:
             with track(store, case, output) as run:
-                result = simulate(case)
+                if result.status == "diverged":
+                    raise divergence_error(case, result)
                 dataset = result_dataset(result, case)
                 run.measured(result, dataset)
                 write_atomic(dataset, output)
@@ -69,8 +78,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
                              tracking=run.record())
-        print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step, "
-              f"{time.perf_counter() - start:.1f} s -> {output}"
+        print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step -> {output}"
               + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
               file=log, flush=True)
         written.append(Path(output))

@@ -37,6 +37,9 @@ from thesis_repro.solver.result import SimulationResult
 
 #: Lane counts with a compiled specialisation; a batch uses one of them.
 LANE_COUNTS = (1, 8, 16, 32)
+#: Seconds spent before each batch's integration generating, compiling or loading its kernel
+#: (numba compiles at the first call; reported apart from the kernel time).
+COMPILE_SECONDS: list[float] = []
 
 
 def _merge_couplings(lists):
@@ -208,7 +211,12 @@ def run_batch(batch: Batch, inputs) -> list:
     out_step = np.zeros(total, dtype=np.int64)
     out_q = np.zeros((len(windows), spec.n_dof), dtype=dtype)
     out_u = np.zeros((len(windows), spec.n_dof), dtype=dtype)
-    kernel.compiled_kernel(spec)  # generate, compile or load outside the timing
+    # generate and compile (or load from the cache) outside the timing: one step on copies
+    compile_start = wallclock.perf_counter()
+    kernel.integrate(spec, buffer.copy(), group_of_lane, group_speed, first.phases, first.force_params, settings,
+                     lane_limit2, [window._replace(max_steps=1) for window in windows], out_positions.copy(),
+                     out_time.copy(), out_step.copy(), out_q.copy(), out_u.copy())
+    COMPILE_SECONDS.append(wallclock.perf_counter() - compile_start)
     start = wallclock.perf_counter()
     status, recorded, steps, batch_steps = kernel.integrate(
         spec, buffer, group_of_lane, group_speed, first.phases, first.force_params, settings, lane_limit2,

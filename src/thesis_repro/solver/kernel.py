@@ -66,6 +66,7 @@ from numba.extending import intrinsic
 from thesis_repro.model.absorbers.base import (
     COUPLING_CENTRIFUGAL,
     COUPLING_DAMPER_FORCE,
+    COUPLING_SPRING,
     COUPLING_VISCOUS,
     COUPLING_VOIGT,
     COUPLING_VOIGT_LISTING,
@@ -376,6 +377,10 @@ def generate_source(spec: Spec) -> str:
                 wb = cur(b); emit(f"{nxt(b)} = {wb} + {k0} * ({k1} * strain{e} + {k3} * {rel})")
             elif kind == COUPLING_DAMPER_FORCE:
                 wa = cur(a); emit(f"{nxt(a)} = {wa} + {k0} * (u{b} - u{c})")
+            elif kind == COUPLING_SPRING:  # k (x_a − x_b): −on a, +on b
+                emit(f"spring{e} = {k0} * (q{a} - q{b})")
+                wa = cur(a); emit(f"{nxt(a)} = {wa} - spring{e}")
+                wb = cur(b); emit(f"{nxt(b)} = {wb} + spring{e}")
             else:
                 raise ValueError(f"unknown coupling kind {kind}")
         for d in range(n_dof):
@@ -385,7 +390,7 @@ def generate_source(spec: Spec) -> str:
             emit(f"{nextb(n_dof + d)} = a{d}")
         # every stage's locals get their own names (no reassignment across the stage loops)
         import re
-        local = re.compile(r"\b(torque|strain|ss_|ss|xl|ml|vl|xr|mr|df|zq|zu|pq|pu|q|u|r|s|w|a|z)(\d+(?:_\d+)?)?\b(?!\s*\()")
+        local = re.compile(r"\b(torque|strain|spring|ss_|ss|xl|ml|vl|xr|mr|df|zq|zu|pq|pu|q|u|r|s|w|a|z)(\d+(?:_\d+)?)?\b(?!\s*\()")
         return [local.sub(lambda m: m.group(0) + f"_{stage}" if (m.group(2) or m.group(1) == "ss_") else m.group(0), x)
                 for x in lines]
 

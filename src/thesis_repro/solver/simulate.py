@@ -43,9 +43,13 @@ def simulate(case: dict, initial_positions=None, **options) -> SimulationResult:
     result = simulate_many([case], None if initial_positions is None else [initial_positions],
                            lanes=1, **options)[0]
     if result.status == "diverged":
-        dt = result.dt
-        raise DivergenceError(
-            f"{case['design']} at {case['rpm']} rev/min ({case['fidelity']}): the state diverged "
-            f"(non-finite or beyond amplitude_limit = {case['solver']['amplitude_limit']}) at step {result.n_steps} "
-            f"(t = {result.n_steps * dt:.6f} s)", result.n_steps, result.n_steps * dt)
+        raise divergence_error(case, result)
     return result
+
+
+def divergence_error(case: dict, result: SimulationResult) -> DivergenceError:
+    """The error of a diverged case: design, speed, fidelity, the step and time [s] it diverged at."""
+    return DivergenceError(
+        f"{case['design']} at {case['rpm']} rev/min ({case['fidelity']}): the state diverged "
+        f"(non-finite or beyond amplitude_limit = {case['solver']['amplitude_limit']}) at step {result.n_steps} "
+        f"(t = {result.n_steps * result.dt:.6f} s)", result.n_steps, result.n_steps * result.dt)
