@@ -44,8 +44,7 @@ def test_kernel_reproduces_the_forced_damped_oscillator(make_case, stiffness, da
     """One point of 0.01 lbf·s²/in on a bearing (k, c), load 2000 sin(Ω t) lbf at 6000 rev/min.
 
     Measured: 1.3e-14 and 1.1e-12 of the amplitude (the transient is still e^-5 large at the window
-    start). An
-    error in the force's stage times (t + h/2, t + h/2, t + h) or in k, c, m is >= 1e-5.
+    start). An error in the force's stage times (t + h/2, t + h/2, t + h) or in k, c, m is >= 1e-5.
     """
     case = short_chain_case(make_case, stiffness=stiffness, damping=damping, mass=0.01)
     result = simulate(case)
