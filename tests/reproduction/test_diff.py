@@ -205,7 +205,9 @@ def test_peaks_are_matched_within_one_bin(project_config, plan, tmp_path):
     assert diff.exit_code == EXIT_OUTSIDE
 
 
-def test_peak_increases_are_differences_to_the_baseline_block(project_config, tmp_path):
+@pytest.fixture
+def increase_runs(project_config, tmp_path):
+    """A runs file whose Table 10 has a roller_9 block (run by a stand-in design) over free_end."""
     runs = tmp_path / "runs.yaml"
     runs.write_text(textwrap.dedent("""
         fidelity: thesis
@@ -219,7 +221,11 @@ def test_peak_increases_are_differences_to_the_baseline_block(project_config, tm
         tables:
           10: {blocks: {free_end: free_end, roller_9: stand_in}, increase_over: free_end}
         """))
-    plan = build_plan(project_config, runs)
+    return runs, build_plan(project_config, runs)
+
+
+def test_peak_increases_are_differences_to_the_baseline_block(project_config, tmp_path, increase_runs):
+    runs, plan = increase_runs
     synthetic = Synthetic(plan, (10,))
     diff = compute_diff(project_config, synthetic.write(tmp_path), runs_file=runs, tables=[10], plan=plan)
     published = {(c.design, c.point, c.frequency_hz, c.statistic): c.value for c in synthetic.cells}
@@ -299,3 +305,105 @@ def test_a_damaged_table_is_a_clear_error(project_config, table3, tmp_path, caps
     (root / "tables" / "thesis" / "free_end.csv").write_text("file,sum\nx,1\n")
     assert main(["diff", "--results", str(root), "--table", "3"]) == 2
     assert "free_end.csv: not a thesis-repro table" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------------------------
+# Each acceptance rule from both sides: a cell just inside and one just outside
+# ---------------------------------------------------------------------------------------------
+
+
+def status_with(project_config, synthetic, root, cell_key, value, **options):
+    """The as-run status of one sum/max cell when its computed value is ``value`` [in]."""
+    table, design, rpm, point, statistic = cell_key
+    synthetic.values[synthetic.file(table, design, rpm)][f"{statistic}_{point}"] = value
+    diff = diff_of(project_config, synthetic.write(root), tables=[table], **options)
+    return find(diff, *cell_key).as_run.status, diff
+
+
+@pytest.mark.parametrize("factor, status", [(1 + 0.99e-3, "ok"), (1 - 0.99e-3, "ok"),
+                                            (1 + 1.01e-3, "outside"), (1 - 1.01e-3, "outside")])
+def test_relative_tolerance_from_both_sides(project_config, table3, tmp_path, factor, status):
+    """free_end 4000 rev/min sum_19, printed 2.38084: |error| ≤ 1e-3 × 2.38084 (the printed-digit
+    slack, 5e-6, is far smaller)."""
+    key = (3, "free_end", 4000, 19, "sum")
+    got, diff = status_with(project_config, table3, tmp_path, key, 2.38084 * factor)
+    assert got == status
+    assert diff.exit_code == (0 if status == "ok" else EXIT_OUTSIDE)
+
+
+@pytest.mark.parametrize("tolerance", [0.01, 0.02])
+def test_the_tolerance_option_moves_the_boundary(project_config, table3, tmp_path, tolerance):
+    key = (3, "free_end", 4000, 19, "sum")
+    assert status_with(project_config, table3, tmp_path, key, 2.38084 * (1 + 0.99 * tolerance),
+                       tolerance=tolerance)[0] == "ok"
+    assert status_with(project_config, table3, tmp_path, key, 2.38084 * (1 + 1.01 * tolerance),
+                       tolerance=tolerance)[0] == "outside"
+
+
+@pytest.mark.parametrize("offset, status", [(0.49e-5, "ok"), (-0.49e-5, "ok"), (0.51e-5, "outside"),
+                                            (-0.51e-5, "outside")])
+def test_half_a_printed_digit_from_both_sides(project_config, table3, tmp_path, offset, status):
+    """Tolerance 0: only the printed-digit rule can accept; 2.38084 has a last digit of 1e-5."""
+    key = (3, "free_end", 4000, 19, "sum")
+    assert status_with(project_config, table3, tmp_path, key, 2.38084 + offset, tolerance=0.0)[0] == status
+
+
+@pytest.mark.parametrize("offset, status", [(0.99e-3, "ok"), (-0.99e-3, "ok"), (1.01e-3, "outside"),
+                                            (-1.01e-3, "outside")])
+def test_reduced_precision_cell_from_both_sides(project_config, table3, tmp_path, offset, status):
+    """ideal_10 3000 rev/min max_19 printed 0.075000 (trailing zeros: precision 1e-3): within one unit
+    of 0.075 agrees although the relative error (1.3 %) is beyond the tolerance."""
+    key = (3, "ideal_10", 3000, 19, "max")
+    assert status_with(project_config, table3, tmp_path, key, 0.075 + offset)[0] == status
+
+
+def set_peak(synthetic, table, design, rpm, point, frequency_hz, amplitude):
+    """Replace the computed peak near ``frequency_hz`` of one design's file [Hz, in]."""
+    file = synthetic.file(table, design, rpm)
+    target = round(frequency_hz / DF) * DF
+    synthetic.peaks[file] = [(p, f, amplitude if (p, f) == (point, target) else a)
+                             for p, f, a in synthetic.peaks[file]]
+
+
+@pytest.mark.parametrize("increase, status", [(0.99e-6, "ok"), (-0.99e-6, "ok"), (1.01e-6, "outside"),
+                                              (-1.01e-6, "outside")])
+def test_published_zero_from_both_sides(project_config, tmp_path, increase_runs, increase, status):
+    """roller_9 4500 rev/min point 10 at 393 Hz: increase printed 0.000000 (and flagged typo, so it
+    never fails the run): agrees within one unit of the last digit, 1e-6."""
+    runs, plan = increase_runs
+    synthetic = Synthetic(plan, (10,))
+    set_peak(synthetic, 10, "roller_9", 4500, 10, 393.0, 0.013673 + increase)
+    diff = compute_diff(project_config, synthetic.write(tmp_path), runs_file=runs, tables=[10], plan=plan)
+    cell = find(diff, 10, "roller_9", 4500, 10, "peak_increase", 393.0)
+    assert cell.cell.value == 0 and cell.as_run.status == status
+    assert cell.as_run.value == pytest.approx(increase, abs=1e-12)
+
+
+@pytest.mark.parametrize("fraction, status", [(0.99, "ok"), (1.01, "outside")])
+def test_peak_increase_tolerance_is_relative_to_the_peaks(project_config, tmp_path, increase_runs, fraction,
+                                                          status):
+    """roller_9 4500 rev/min point 19 at 215 Hz: increase 0.003309 of peaks 0.052381 over 0.049072;
+    the tolerance is 1e-3 × (|peak| + |baseline|) ≈ 1.0e-4, thirty times 1e-3 × the increase."""
+    runs, plan = increase_runs
+    synthetic = Synthetic(plan, (10,))
+    peak, baseline = 0.052381, 0.049072
+    error = fraction * 1e-3 * (peak + baseline)
+    set_peak(synthetic, 10, "roller_9", 4500, 19, 215.0, peak + error)
+    diff = compute_diff(project_config, synthetic.write(tmp_path), runs_file=runs, tables=[10], plan=plan)
+    cell = find(diff, 10, "roller_9", 4500, 19, "peak_increase", 215.0)
+    assert cell.flag is None and cell.as_run.status == status
+    assert cell.as_run.abs_error == pytest.approx(error, rel=1e-6)
+
+
+@pytest.mark.parametrize("factor, status", [(1 + 0.99e-3, "ok"), (1 + 1.01e-3, "outside"), (1.5, "outside")])
+def test_flagged_typo_is_judged_but_never_fails(project_config, table3, tmp_path, factor, status):
+    """ideal_100 4000 rev/min max_10 (printed 0.144159, suspected typo): the same rules give its
+    status, and the run still passes; the same error in an unflagged cell fails it."""
+    key = (3, "ideal_100", 4000, 10, "max")
+    got, diff = status_with(project_config, table3, tmp_path, key, 0.144159 * factor)
+    assert got == status and diff.exit_code == 0
+    assert find(diff, *key).flag == "typo"
+    control = (3, "ideal_100", 5000, 10, "max")
+    published = find(diff, *control).cell.value
+    got, diff = status_with(project_config, table3, tmp_path, control, published * factor)
+    assert got == status and diff.exit_code == (0 if status == "ok" else EXIT_OUTSIDE)
