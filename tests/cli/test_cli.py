@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from helpers import assert_git_commit
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.storage.netcdf import result_dataset, write_atomic
 
@@ -32,7 +33,7 @@ def test_simulate_writes_netcdf_with_provenance(tmp_path, capsys):
         assert ds.attrs["design_bdamp"] == 10.0
         assert len(ds.attrs["config_hash"]) == 64
         assert json.loads(ds.attrs["config_json"])["solver"]["n_samples"] == 64
-        assert len(ds.attrs["code_git_commit"]) >= 7
+        assert_git_commit(ds.attrs["code_git_commit"])
         assert ds.attrs["version_numba"]
         assert ds.attrs["us_per_step"] > 0
         assert ds.attrs["n_steps"] == int(ds["step"][-1])

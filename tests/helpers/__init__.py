@@ -2,13 +2,15 @@
 
 * the repository paths (:data:`REPO_ROOT`, :data:`DATA`);
 * the original program's reference output and the bit-for-bit comparison with it;
-* a design-rejection check.
+* a design-rejection check;
+* the check of a recorded git commit.
 """
 
 from __future__ import annotations
 
 import copy
 import gzip
+import re
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +18,7 @@ import pytest
 
 from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
+from thesis_repro.storage.provenance import NOT_A_CHECKOUT
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DATA = REPO_ROOT / "tests" / "data"
@@ -56,3 +59,9 @@ def assert_matches_reference(result, reference: np.ndarray) -> None:
         scale = np.max(np.abs(reference[:, column]))
         error = np.max(np.abs(ours[:, column] - reference[:, column]))
         assert error <= 1e-6 * scale, f"column {column}: max error {error:.3e} vs scale {scale:.3e}"
+
+
+def assert_git_commit(value) -> None:
+    """A recorded code version is a full 40-hex commit or the explicit "not a git checkout"
+    (never a fallback such as "unknown" or an abbreviated sha)."""
+    assert value == NOT_A_CHECKOUT or re.fullmatch(r"[0-9a-f]{40}", str(value)), value

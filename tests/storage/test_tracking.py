@@ -15,6 +15,7 @@ from types import SimpleNamespace
 import pytest
 import xarray as xr
 
+from helpers import assert_git_commit
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.cli.runs import compare_runs, compare_text
 from thesis_repro.config.case import config_hash
@@ -75,7 +76,8 @@ def test_a_run_records_every_field(tmp_path, make_case):
     assert (run["design"], run["fidelity"], run["rpm"]) == ("ideal_10", "thesis", 6000.0)
     assert run["parameters"] == json.loads(json.dumps(case))
     assert run["config_hash"] == config_hash(case)
-    assert len(run["git_commit"]) >= 7 and isinstance(run["git_dirty"], bool)
+    assert_git_commit(run["git_commit"])
+    assert isinstance(run["git_dirty"], bool)
     assert run["package_versions"]["numpy"] and run["package_versions"]["python"]
     assert run["host"]["hostname"] == run["hostname"] and run["pid"] > 0
     assert run["started_at"] <= run["ended_at"] and run["started_at"].endswith("+00:00")
