@@ -1,6 +1,7 @@
 """Shared fixtures: the project configuration, cases, and a writable copy of the configuration.
 
-Helper functions live in :mod:`helpers` (``tests/helpers/``), not here.
+Helper functions live in :mod:`helpers` (``tests/helpers/``), not here. The hooks that fail a
+CI run on a skip not explicitly allowed come from :mod:`helpers.ci_skips`.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import shutil
 import pytest
 import yaml
 
+from helpers.ci_skips import pytest_runtest_logreport, pytest_sessionfinish, pytest_terminal_summary  # noqa: F401
 from thesis_repro.config.case import case_config
 from thesis_repro.config.loader import DEFAULTS_DIR, load_config
 

@@ -273,7 +273,7 @@ def test_band_peaks_rejects_bad_threshold(rel):
 
 
 def synthetic_case(n_time: int = N, point_order=None):
-    xr = pytest.importorskip("xarray")
+    import xarray as xr  # a dependency of the package: never skipped
     rng = np.random.default_rng(1997)
     points = np.arange(1, 20) if point_order is None else np.asarray(point_order)
     # each point gets its own spectrum, so selecting the wrong point changes the numbers
