@@ -15,7 +15,7 @@ selection fails (pytest exit code 1). Every mutation runs in its own temporary c
 with ``PYTHONPATH`` pointing at it (checked: the copy is what ``import thesis_repro`` loads) and
 its own empty ``NUMBA_CACHE_DIR``, so a mutated kernel is really recompiled (numba's cache
 does not see changes in the modules a jitted function inlines or in the constants it reads).
-First the union of all selections runs on an unmutated copy: it must pass.
+First every selection runs on an unmutated copy: it must pass.
 
 Prints one line per mutation, the survivors with their reason, the score (killed / total) and
 the run time; exits 1 if any mutation survived or errored.
@@ -95,15 +95,21 @@ def outcome(code: int | None) -> str:
     return {0: "survived", 1: "killed"}.get(code, "error")
 
 
-def run_one(mutation: dict | None, tests: list[str], timeout_s: float, keep: bool) -> tuple[str, float, str]:
-    """(outcome, seconds, output tail) of one mutation (``None``: the unmutated baseline)."""
+def run_one(mutation: dict | None, selections: list[list[str]], timeout_s: float, keep: bool) -> tuple[str, float, str]:
+    """(outcome, seconds, output tail) of one mutation (``None``: the unmutated baseline), running
+    each test selection in turn in the same copy (the baseline has many; a mutation has one)."""
     start = time.perf_counter()
     workdir = Path(tempfile.mkdtemp(prefix="thesis-repro-mutation-"))
     try:
         env = make_copy(workdir, mutation)
-        code, tail = run_tests(tests, env, timeout_s)
+        for tests in selections:
+            code, tail = run_tests(tests, env, timeout_s)
+            if code != 0:
+                break
     finally:
-        if not keep:
+        if keep:
+            print(f"  kept {workdir}")
+        else:
             shutil.rmtree(workdir, ignore_errors=True)
     return outcome(code), time.perf_counter() - start, tail
 
@@ -129,9 +135,9 @@ def main(argv=None) -> int:
         return 0
     started = time.perf_counter()
     if not args.no_baseline:
-        selection = list(dict.fromkeys(t for m in mutations for t in m["tests"]))
-        result, seconds, tail = run_one(None, selection, args.timeout * 3, args.keep)
-        print(f"baseline (unmutated, {len(selection)} selections): {result.replace('survived', 'passes')} "
+        selections = [list(s) for s in dict.fromkeys(tuple(m["tests"]) for m in mutations)]
+        result, seconds, tail = run_one(None, selections, args.timeout, args.keep)
+        print(f"baseline (unmutated, {len(selections)} selections): {result.replace('survived', 'passes')} "
               f"in {seconds:.0f} s", flush=True)
         if result != "survived":
             print(tail)
@@ -139,7 +145,7 @@ def main(argv=None) -> int:
             return 1
     results = []
     for index, mutation in enumerate(mutations, 1):
-        result, seconds, tail = run_one(mutation, mutation["tests"], args.timeout, args.keep)
+        result, seconds, tail = run_one(mutation, [mutation["tests"]], args.timeout, args.keep)
         results.append((mutation, result, seconds, tail))
         print(f"[{index:2d}/{len(mutations)}] {result:8s} {seconds:6.0f} s  {mutation['id']}", flush=True)
     killed = [r for r in results if r[1] in ("killed", "timeout")]
