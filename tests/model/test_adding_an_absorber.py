@@ -23,15 +23,33 @@ def example_module() -> types.ModuleType:
     return module
 
 
-def test_worked_example_type_runs(monkeypatch, make_case):
+def run_example(monkeypatch, make_case, damping):
     module = example_module()
     monkeypatch.setitem(absorbers.absorber_types(), module.NAME, module)
-    design = {"type": "tuned_ring", "inertia": 0.05, "damping": 2.0}
+    design = {"type": "tuned_ring", "inertia": 0.05, "damping": damping}
     validate_design("tuned", design, "test")
     case = make_case("free_end", 6000, "corrected")
     case["design"], case["absorber"] = "tuned", design
     case["solver"]["n_samples"] = 256
-    result = simulate(case)
+    return simulate(case)
+
+
+def test_worked_example_type_runs(monkeypatch, make_case):
+    """The ring (0.05 lbf·in·s² on 2 lbf·in·s/rad) is a low-pass of θ19 with corner c/J = 40 rad/s:
+    it follows the rear point's slow tilt and little of its vibration (measured std ratio 0.097)."""
+    result = run_example(monkeypatch, make_case, 2.0)
     assert result.extra_dof_names == ("ring_rotation",)
     ring = result.positions[:, 2 * result.n_points]
-    assert np.all(np.isfinite(ring)) and np.max(np.abs(ring)) > 0  # the ring is driven by point 19
+    rear = result.rotation[:, 18]
+    assert np.all(np.isfinite(ring))
+    assert 0.05 < np.std(ring) / np.std(rear) < 0.2
+    assert rear.min() < ring.min() and ring.max() < rear.max()
+
+
+def test_without_its_damper_the_example_ring_is_inert(monkeypatch, make_case):
+    """Negative control: c = 0 leaves the ring at rest and the crankshaft as the free end's, bit for bit."""
+    result = run_example(monkeypatch, make_case, 0.0)
+    assert np.array_equal(result.positions[:, 2 * result.n_points], np.zeros(256))
+    free_end = make_case("free_end", 6000, "corrected")
+    free_end["solver"]["n_samples"] = 256
+    assert np.array_equal(result.positions[:, :2 * result.n_points], simulate(free_end).positions)

@@ -36,15 +36,18 @@ def test_diverged_run_writes_no_file(tmp_path, capsys):
     assert not output.exists()
 
 
-@pytest.mark.parametrize("design", ["elastomer_1", "elastomer_2"])
-def test_corrected_elastomer_is_stable_and_bounded(make_case, design):
+@pytest.mark.parametrize("design, measured", [("elastomer_1", 1.217), ("elastomer_2", 1.065)])
+def test_corrected_elastomer_is_stable_and_bounded(make_case, design, measured):
+    """The rear point moves about as much as the free end's (the soft layer decouples the ring):
+    measured max |y19| ratios to the free end 1.217 and 1.065 at 4000 rev/min."""
     case = make_case(design, 4000, "corrected")
     result = simulate(case)
     assert result.status == "ok"
     assert result.extra_dof_names == ("ring_rotation",)
-    rear = np.abs(result.displacement[:, 18])
     assert np.all(np.isfinite(result.positions))
-    assert 1e-5 < rear.max() < 1e-2  # same order as the free end's ~1e-3 in
+    free_end = simulate(make_case("free_end", 4000, "corrected"))
+    ratio = np.abs(result.displacement[:, 18]).max() / np.abs(free_end.displacement[:, 18]).max()
+    assert ratio == pytest.approx(measured, rel=0.05)
 
 
 @pytest.mark.parametrize("switch, stays_unstable", [

@@ -11,7 +11,7 @@ from helpers import assert_design_rejected, assert_matches_reference, read_refer
 from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers import flywheel
-from thesis_repro.model.crankshaft import build_crankshaft, internal_damping_coefficient
+from thesis_repro.model.crankshaft import build_crankshaft
 from thesis_repro.solver.inputs import kernel_inputs
 from thesis_repro.solver.simulate import simulate
 
@@ -57,10 +57,13 @@ def test_integer_quirk_halves_the_inner_diameter_by_integer_division(crankshaft)
 
 
 def test_cd18_is_recomputed_from_the_flywheel_mass(crankshaft):
+    """CD(18) = 2 ZETACS SQRT(3 EI Mass(19) / L**3), by hand in float32 in the listing's order."""
+    f = np.float32
     chain = flywheel.assemble(crankshaft, {"ODF": 6.7, "IDF": 0.0, "Lf": 2.0}, THESIS_SWITCHES, 3000).chain
-    expected = internal_damping_coefficient(crankshaft.damping_ratio, crankshaft.bending_stiffness[17],
-                                            chain.mass[18], crankshaft.length[17])
-    assert chain.internal_damping[17] == expected != crankshaft.internal_damping[17]
+    ei = f(3.0e7) * f(3.14159) * (f(2.25) ** 4) / f(64)
+    expected = f(2) * f(0.003) * np.sqrt(f(3) * ei * chain.mass[18] / (f(1.025) * f(1.025) * f(1.025)))
+    assert chain.internal_damping[17] == pytest.approx(expected, rel=1e-6)  # float32 rounding of EI's order
+    assert chain.internal_damping[17] > 2 * crankshaft.internal_damping[17]   # the disk is ~10x the segment
     assert np.array_equal(chain.internal_damping[:17], crankshaft.internal_damping[:17])
 
 

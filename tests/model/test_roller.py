@@ -62,7 +62,7 @@ def test_roller_1_reproduces_table_7(make_case, rpm):
                  if c.table == 7 and c.design == "roller_1" and c.rpm == rpm}
     assert len(published) == 4
     for key, value in published.items():
-        assert ours[key] == pytest.approx(value, rel=1e-4), key
+        assert ours[key] == pytest.approx(value, rel=3e-5), key  # measured: 1.4e-5 (1500 rev/min, sum_10)
 
 
 def test_corrected_roller_run_is_finite_and_plausible(make_case):
@@ -71,14 +71,16 @@ def test_corrected_roller_run_is_finite_and_plausible(make_case):
     result = simulate(case)
     assert result.status == "ok" and result.extra_dof_names == ("roller",)
     assert np.all(np.isfinite(result.positions))
-    # small deflections, of the order of magnitude of the listing's: the beam model stays valid
-    for ours, listing in ((result.displacement[:, 18], thesis.displacement[:, 18]),
-                          (result.rotation[:, 18], thesis.rotation[:, 18])):
-        ratio = np.std(ours) / np.std(listing)
-        assert 0.2 < ratio < 5
-    assert np.max(np.abs(result.displacement)) < 1e-2  # in
+    # Small deflections, about twice the listing's (the corrected case carries the rollers' mass
+    # and its film is 1/8 as stiff): measured std ratios 1.90 (y19) and 2.15 (θ19) at 4000 rev/min.
+    # The physics of the corrected roller is checked independently in test_mass_properties_by_hand
+    # and test_small_systems_by_hand; these bounds pin the scale of the full run.
+    for ours, listing, measured in ((result.displacement[:, 18], thesis.displacement[:, 18], 1.90),
+                                    (result.rotation[:, 18], thesis.rotation[:, 18], 2.15)):
+        assert np.std(ours) / np.std(listing) == pytest.approx(measured, rel=0.1)
+    assert np.max(np.abs(result.displacement)) == pytest.approx(3.23e-3, rel=0.1)  # in, measured 3.228e-3
     relative = result.positions[:, 38] - result.rotation[:, 18]
-    assert 0 < np.max(np.abs(relative)) < 1e-2  # rad: the roller slips in its film, and not wildly
+    assert np.max(np.abs(relative)) == pytest.approx(5.73e-4, rel=0.1)  # rad: the roller slips in its film
     stats = case_statistics(result_dataset(result, case))
     assert all(np.isfinite(v) and v > 0 for v in stats.values())
 

@@ -48,7 +48,7 @@ def test_stats_json_reproduces_table_3(run_file, capsys):
                  if (c.table, c.design, c.rpm) == (3, "ideal_100", 6000)}
     assert set(published) == set(STATISTIC_FIELDS)
     for name, value in published.items():
-        assert document[name] == pytest.approx(value, rel=1e-4)
+        assert document[name] == pytest.approx(value, rel=1e-5), name  # measured: 3.3e-6 (max_10)
 
 
 def test_design_table_round_trip(run_file, tmp_path):
