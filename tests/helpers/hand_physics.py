@@ -34,9 +34,9 @@ def cylinder(outer_diameter: float, inner_diameter: float, length: float) -> tup
 
 def bar_stiffness(ei: float, length: float) -> np.ndarray:
     """Euler–Bernoulli beam element stiffness [lbf/in, lbf, lbf·in/rad], DOF order (y_a, θ_a, y_b, θ_b)."""
-    l = length
-    return ei / l ** 3 * np.array([[12, 6 * l, -12, 6 * l], [6 * l, 4 * l * l, -6 * l, 2 * l * l],
-                                   [-12, -6 * l, 12, -6 * l], [6 * l, 2 * l * l, -6 * l, 4 * l * l]])
+    a = length
+    return ei / a ** 3 * np.array([[12, 6 * a, -12, 6 * a], [6 * a, 4 * a * a, -6 * a, 2 * a * a],
+                                   [-12, -6 * a, 12, -6 * a], [6 * a, 2 * a * a, -6 * a, 4 * a * a]])
 
 
 def shaft_ei() -> float:

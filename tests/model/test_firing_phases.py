@@ -58,7 +58,7 @@ def test_the_case_hands_the_kernel_the_phases_by_hand(make_case, scheme):
     case = make_case("free_end", RPM, "corrected")
     case["switches"]["firing"] = scheme
     inputs, _ = kernel_inputs(case)
-    got = {int(p) + 1: float(phase) / math.pi for p, phase in zip(inputs.piston_points, inputs.phases)}
+    got = {int(p) + 1: float(phase) / math.pi for p, phase in zip(inputs.piston_points, inputs.phases, strict=True)}
     assert got == pytest.approx(SCHEMES[scheme], abs=1e-15)
 
 
