@@ -50,6 +50,25 @@ def roller_file(tmp_path_factory, project_config):
         yield case, dataset.load()
 
 
+@pytest.fixture(scope="module")
+def thesis_file(tmp_path_factory, project_config):
+    """A short thesis-fidelity case, whose listing clock drifts (0.953674 × real time)."""
+    case = copy.deepcopy(case_config(project_config, "ideal_10", 6000, "thesis"))
+    case["solver"]["n_samples"] = 64
+    path = write_atomic(result_dataset(simulate(case), case), tmp_path_factory.mktemp("nc") / "ideal.nc")
+    with xr.open_dataset(path) as dataset:
+        yield case, dataset.load()
+
+
+def test_the_time_coordinate_is_the_true_time_not_the_listing_clock(thesis_file):
+    """t = step × dt [s]; the listing's T beside it runs at 0.953674 of it (thesis fidelity)."""
+    _, dataset = thesis_file
+    step = dataset["step"].values
+    assert np.allclose(dataset["time"].values, step * 1e-6, rtol=1e-15, atol=0)
+    drift = np.diff(dataset["listing_time"].values.astype(np.float64)) / np.diff(dataset["time"].values)
+    assert np.allclose(drift, 400 * 2.0 ** -21 / 200e-6, rtol=1e-12)  # 0.953674: 200 steps of T += 2^-21 s x 2
+
+
 def test_every_variable_has_its_units_and_long_name(roller_file):
     _, dataset = roller_file
     names = set(dataset.variables) - {"absorber_dof"}
