@@ -23,6 +23,10 @@ class DivergenceError(RuntimeError):
         self.time_s = time_s
 
 
+class WindowIncompleteError(RuntimeError):
+    """A run ended before its output window filled (the message names the case); nothing is written."""
+
+
 class PublishedTableError(ValueError):
     """A published-table CSV file is malformed.
 

@@ -7,27 +7,35 @@ import time
 from pathlib import Path
 
 from thesis_repro.config.case import apply_overrides, case_config
-from thesis_repro.errors import DivergenceError
-from thesis_repro.solver.inputs import window_steps
+from thesis_repro.errors import DivergenceError, WindowIncompleteError
 from thesis_repro.solver.simulate import simulate
+from thesis_repro.solver.window import check_window
 from thesis_repro.storage.layout import record_path, rpm_label
 from thesis_repro.storage.netcdf import result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
 from thesis_repro.storage.tracking import check_analysis_settings, environment_store, track
 
 
-def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None) -> list[dict]:
-    """Effective, validated case configurations for ``speeds`` (all before any simulation)."""
+def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None,
+                  allow_incomplete: bool = False) -> list[dict]:
+    """Effective, validated case configurations for ``speeds`` [rev/min] (all before any simulation).
+
+    A speed at which the output window cannot fill before the run ends raises
+    :class:`~thesis_repro.errors.ConfigError` naming the admissible speeds
+    (:func:`thesis_repro.solver.window.check_window`), unless ``allow_incomplete``.
+    """
     cases = []
     for rpm in speeds:
         case = apply_overrides(case_config(config, design, rpm, fidelity), overrides)
-        window_steps(case)  # raises ValueError when the window cannot fit
         check_analysis_settings(case, config)  # FFT length a power of two, band below Nyquist
+        if not allow_incomplete:
+            check_window(case)
         cases.append(case)
     return cases
 
 
-def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False) -> list[Path]:
+def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False,
+              allow_incomplete: bool = False) -> list[Path]:
     """Simulate each case and write it atomically to the matching output path.
 
     Prints one progress line per case to ``log`` (default: the current ``sys.stderr``).
@@ -40,9 +48,17 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     (the workflow) every case also gets its run record ``{rpm}.json``
     (:func:`thesis_repro.storage.run_records.write_run_record`); a diverged case gets only the record, with
     the error, and the remaining cases still run. Returns the NetCDF files written.
+
+    A case whose output window cannot fill is rejected before any case runs
+    (:func:`~thesis_repro.solver.window.check_window`), and a run that still ends with an
+    incomplete window raises :class:`~thesis_repro.errors.WindowIncompleteError` and writes
+    nothing; with ``allow_incomplete`` both are written, marked ``window_incomplete_allowed = 1``.
     """
     if len(cases) != len(outputs):
         raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
+    if not allow_incomplete:
+        for case in cases:
+            check_window(case)
     log = sys.stderr if log is None else log
     written = []
     for index, (case, output) in enumerate(zip(cases, outputs), start=1):
@@ -52,7 +68,11 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         try:
             with track(store if store is not None else environment_store(), case, output) as run:
                 result = simulate(case)
-                dataset = result_dataset(result, case)
+                if result.status != "ok" and not allow_incomplete:
+                    raise WindowIncompleteError(
+                        f"{label}: the run ended with {len(result.step)} of {case['solver']['n_samples']} samples "
+                        f"of its output window ({result.status}); nothing written")
+                dataset = result_dataset(result, case, allow_incomplete=allow_incomplete)
                 run.measured(result, dataset)
                 write_atomic(dataset, output)
                 run.written(output)

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from thesis_repro.config.loader import load_workflow_config
-from thesis_repro.errors import ConfigError, DivergenceError, TrackingError
+from thesis_repro.errors import ConfigError, DivergenceError, TrackingError, WindowIncompleteError
 from thesis_repro.execution import prepare_cases, run_cases
 from thesis_repro.frequency.steady_state import sweep
 from thesis_repro.report.build import build_report
@@ -128,13 +128,13 @@ def report_job(snakemake_config: dict, results_dir: str, output: str, log_path: 
 def guarded_job(log_path: str, work) -> None:
     """Run ``work(log)`` for a Snakemake job with its log file open.
 
-    A configuration error, a bad value or a tracking-store problem ends the process with
+    A configuration error, a bad value, a run whose window did not fill or a tracking-store problem ends the process with
     exit status 1 and a one-line message in the log and on stderr instead of a traceback.
     """
     with open(log_path, "w") as log:
         try:
             work(log)
-        except (ConfigError, DivergenceError, ValueError, TrackingError) as error:
+        except (ConfigError, DivergenceError, ValueError, TrackingError, WindowIncompleteError) as error:
             message = f"thesis-repro: {type(error).__name__}: {error}"
             print(message, file=log)
             print(message, file=sys.stderr)

@@ -51,7 +51,7 @@ def test_designs_lists_parameters_with_units(capsys):
     (["simulate", "free_end", "--rpm", "3000", "--fidelity", "exact"], "--fidelity"),
     (["simulate", "free_end", "--rpm", "3000", "--set", "bdamp=-1"], "'bdamp'"),
     (["simulate", "free_end", "--rpm", "3000", "--set", "tskip=0.9"], "--set tskip"),
-    (["simulate", "free_end", "--rpm", "6000", "--fidelity", "corrected", "--set", "n_samples=99999"],
+    (["simulate", "free_end", "--rpm", "6000", "--fidelity", "corrected", "--set", "n_samples=65536"],
      "do not fit"),
 ])
 def test_bad_arguments_exit_with_message_and_write_nothing(tmp_path, capsys, argv, fragment):
@@ -88,3 +88,37 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch, make_case):
     with pytest.raises(OSError, match="disk full"):
         write_atomic(dataset, target)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_allow_incomplete_writes_the_short_window_and_records_the_choice(tmp_path, capsys):
+    output = tmp_path / "short.nc"
+    argv = ["simulate", "free_end", "--rpm", "6000", "--set", "t_skip=1.45", "-o", str(output)]
+    assert main(argv) == EXIT_CONFIG  # negative control: rejected without the flag
+    assert "allowed: 0 < rpm <=" in capsys.readouterr().err and not output.exists()
+
+    assert main(argv + ["--allow-incomplete"]) == 0
+    assert "[window_incomplete:" in capsys.readouterr().err
+    with xr.open_dataset(output) as ds:
+        assert ds.attrs["status"] == "window_incomplete"
+        assert ds.attrs["window_incomplete_allowed"] == 1
+        assert 0 < ds.sizes["time"] < 4096
+
+
+def test_a_run_that_still_ends_incomplete_fails_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    """If the run's window is incomplete although the check let it pass (the check disabled
+    here), the CLI exits non-zero, writes nothing and the tracking store says failed."""
+    from thesis_repro.cli.main import EXIT_INCOMPLETE
+    from thesis_repro.storage.tracking import DB_ENV, INVOCATION_ENV, Store
+
+    db = tmp_path / "tracking.sqlite"
+    monkeypatch.setenv(DB_ENV, str(db))
+    monkeypatch.delenv(INVOCATION_ENV, raising=False)
+    monkeypatch.setattr("thesis_repro.execution.check_window", lambda case: None)
+    output = tmp_path / "x.nc"
+    code = main(["simulate", "free_end", "--rpm", "6000", "--set", "t_skip=1.45", "-o", str(output)])
+    err = capsys.readouterr().err
+    assert code == EXIT_INCOMPLETE, err
+    assert "window incomplete" in err and "nothing written" in err and "Traceback" not in err
+    assert not output.exists()
+    [run] = Store(db).runs()
+    assert run["status"] == "failed"

@@ -97,6 +97,11 @@ BAD_INPUTS = [
         fragments=("config.yaml", "speeds_rpm")),
     Bad("rpm zero on the command line", rpm="0", fragments=("rpm", "0", "positive")),
     Bad("rpm not a number on the command line", rpm="fast", fragments=("--rpm", "'fast'")),
+    Bad("rpm so high that the window cannot fill", rpm="1e5", design="free_end",
+        fragments=("rpm: 100000 rev/min", "holds only 0", "allowed: 0 < rpm <=")),
+    Bad("rpm 1e9", rpm="1e9", design="free_end", fragments=("rpm: 1e+09 rev/min", "allowed: 0 < rpm <=")),
+    Bad("rpm too high for the corrected window", rpm="1e5", argv=["--fidelity", "corrected"],
+        fragments=("rpm: 100000 rev/min", "before_end", "allowed: 0 < rpm <=")),
     Bad("unknown workflow setting", edit("config.yaml", lambda c: c.update(spedes_rpm=[3000])),
         fragments=("config.yaml", "spedes_rpm")),
     Bad("unknown fidelity in the workflow config", edit("config.yaml", lambda c: c.update(fidelities=["exact"])),
@@ -126,6 +131,12 @@ BAD_INPUTS = [
         fragments=("--set model.shaft.colour", "'colour'")),
     Bad("--set without a value", argv=["--set", "bdamp"], fragments=("--set", "'bdamp'", "KEY=VALUE")),
     Bad("--set of a wrong type", argv=["--set", "float32=maybe"], fragments=("case", "switches.float32", "maybe")),
+    Bad("--set dt=nan", argv=["--set", "dt=nan"], fragments=("case", "thesis.solver.dt", "nan", "not a finite number")),
+    Bad("--set t_skip=inf", argv=["--set", "t_skip=inf"], fragments=("thesis.solver.t_skip", "not a finite number")),
+    Bad("--set of a number beyond the int64 counters", argv=["--set", "n_samples=99999999999999999999999"],
+        fragments=("thesis.solver.n_samples", "too large")),
+    Bad("--set of a NaN model value", argv=["--set", "model.bearings.stiffness=nan"],
+        fragments=("case model", "bearings.stiffness", "not a finite number")),
     Bad("--set of a zero amplitude bound", argv=["--set", "amplitude_limit=0"],
         fragments=("case", "solver.amplitude_limit")),
     Bad("--set of a negative design parameter", argv=["--set", "bdamp=-10"], design="ideal_10",
@@ -209,7 +220,7 @@ def test_a_bad_published_table_row_is_named_by_the_cli(tmp_path, monkeypatch, ca
 @pytest.mark.parametrize("changes, fragments", [
     ({"n_samples": 1000}, ["fidelities.yaml", "thesis.solver.n_samples", "power of two"]),
     ({"sample_every": 2000}, ["fidelities.yaml", "thesis.solver.sample_every", "Nyquist"]),
-    ({"n_samples": 8192}, ["fidelities.yaml", "corrected.solver", "do not fit", "ideal_10"]),
+    ({"n_samples": 8192}, ["fidelities.yaml", "thesis.solver", "8192 samples", "allowed: 0 < rpm <=", "ideal_10"]),
 ], ids=["N not a power of two", "band outside Nyquist", "window does not fit"])
 def test_workflow_rejects_bad_solver_settings_before_any_job(tmp_path, changes, fragments):
     wf.small_config(tmp_path, solver_changes=changes)
@@ -220,3 +231,25 @@ def test_workflow_rejects_bad_solver_settings_before_any_job(tmp_path, changes, 
         assert fragment in output, f"{fragment!r} not in {output[-2000:]!r}"
     assert "Traceback" not in output
     assert not (tmp_path / "results").exists()  # no result, no log, no tracking store
+
+
+def test_workflow_types_command_line_config_values_and_names_their_source(tmp_path):
+    """The README's ``snakemake --config 'speeds_rpm=[4000]'``: Snakemake passes ['4000'], the
+    loader reads it as the number the schema asks for; a bad value names ``--config``."""
+    import subprocess
+
+    wf.small_config(tmp_path)
+    target = ("results/runs/thesis/ideal_10/4000.json",)
+
+    def dry_run(value):
+        return subprocess.run(wf.command(tmp_path, "-n", targets=target) + ["--config", f"speeds_rpm={value}"],
+                              capture_output=True, text=True, timeout=wf.TIMEOUT_S, env=wf.environment())
+
+    good = dry_run("[4000]")
+    assert good.returncode == 0, good.stderr[-2000:]
+    bad = dry_run("[fast]")
+    output = bad.stdout + bad.stderr
+    assert bad.returncode != 0
+    assert "snakemake --config speeds_rpm=['fast']: speeds_rpm.0: 'fast' is not of type 'number'" in output
+    assert "small.yaml" not in output.split("configuration error")[-1] and "Traceback" not in output
+    assert not (tmp_path / "results").exists()

@@ -135,3 +135,32 @@ def test_bad_overrides(project_config, assignment, fragments):
 def test_bad_case(project_config, design, rpm, fidelity, fragment):
     with pytest.raises(ConfigError, match=fragment):
         case_config(project_config, design, rpm, fidelity)
+
+
+def test_command_line_config_values_are_typed_as_the_schema_says():
+    """snakemake --config 'speeds_rpm=[4000]' passes ['4000']: it is read as a number."""
+    from thesis_repro.config.loader import load_workflow_config
+
+    command_line = {"speeds_rpm": ["4000", "4500.5"], "cases_per_job": "2"}
+    config = load_workflow_config(command_line, command_line=command_line)
+    assert config["speeds_rpm"] == [4000, 4500.5] and config["cases_per_job"] == 2
+    assert config["designs"][0] == "free_end"  # text stays text
+
+
+@pytest.mark.parametrize("value, fragment", [
+    (["fast"], "speeds_rpm.0: 'fast' is not of type 'number'"),
+    ("4000", "speeds_rpm: '4000' is not of type 'array'"),
+    (["-5"], "speeds_rpm.0: -5 is less than or equal to the minimum of 0"),
+])
+def test_a_bad_command_line_value_names_the_command_line(value, fragment):
+    from thesis_repro.config.loader import load_workflow_config
+
+    command_line = {"speeds_rpm": value}
+    with pytest.raises(ConfigError) as info:
+        load_workflow_config(command_line, command_line=command_line)
+    message = str(info.value)
+    assert f"snakemake --config speeds_rpm={value!r}: {fragment}" in message
+    assert "config.yaml" not in message  # the value did not come from a file
+    with pytest.raises(ConfigError) as info:  # negative control: from a file, the file is named
+        load_workflow_config(command_line)
+    assert "config/config.yaml" in str(info.value)

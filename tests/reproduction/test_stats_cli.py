@@ -86,7 +86,9 @@ def test_stats_of_a_file_that_is_not_a_case(tmp_path, capsys):
     text = tmp_path / "text.nc"
     text.write_text("not netcdf")
     assert main(["stats", str(text)]) == 2
-    assert "not a readable NetCDF file" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert f"{text}: not a NetCDF file of thesis-repro" in err
+    assert err.count("\n") == 1 and "engine" not in err  # one line, not xarray's backend message
 
 
 def test_stats_of_an_incomplete_window(run_file, tmp_path, capsys):

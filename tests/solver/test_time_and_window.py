@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from thesis_repro.errors import ConfigError
 from thesis_repro.solver.inputs import run_end_time, window_steps
 from thesis_repro.solver.simulate import simulate
+from thesis_repro.solver.window import check_window, window_fill
 
 HALF_STEP_DRIFT = 2.0 ** -21  # s: what T = T + D1*.5 adds in float32 for 0.5 <= T < 8
 
@@ -70,3 +72,59 @@ def test_thesis_window_incomplete_before_t9_is_reported(make_case):
     result = simulate(case)
     assert result.status == "window_incomplete"
     assert 0 < len(result.step) < 4096
+
+
+# --- the window decided without simulating (thesis_repro.solver.window) ----------------------
+
+WINDOW_CASES = {
+    "thesis, window incomplete before T9": ("thesis", {"t_skip": 0.9}, {}),
+    "thesis, exact clock, incomplete": ("thesis", {"t_skip": 0.9}, {"time_drift": False}),
+    "thesis, window complete": ("thesis", {"n_samples": 64}, {}),
+    "thesis, no sample before T9": ("thesis", {"t_skip": 1.8, "n_samples": 16}, {}),
+    "corrected, late start: incomplete": ("corrected", {"t_start": 1.0, "n_samples": 64}, {}),
+    "corrected, window complete": ("corrected", {"n_samples": 64}, {}),
+}
+
+
+@pytest.mark.parametrize("fidelity, solver, switches", WINDOW_CASES.values(), ids=WINDOW_CASES)
+def test_window_fill_predicts_the_kernel_exactly(make_case, fidelity, solver, switches):
+    """The clock replay / closed form gives the kernel's samples, first sample and last step."""
+    case = make_case("free_end", 6000, fidelity)
+    case["solver"].update(solver)
+    case["switches"].update(switches)
+    fill = window_fill(case)
+    result = simulate(case)
+    assert fill.recorded == len(result.step)
+    assert fill.complete == (result.status == "ok")
+    assert fill.last_step == result.n_steps
+    assert fill.first_sample_step == (int(result.step[0]) if len(result.step) else -1)
+
+
+@pytest.mark.parametrize("fidelity", ["thesis", "corrected"])
+def test_admissible_speed_range_is_where_the_window_starts_to_fail(make_case, fidelity):
+    """The limit the error names is derived from the settings: just below it the window fills,
+    just above it it does not (negative control), and the message names rpm and the range."""
+    case = make_case("free_end", 6000, fidelity)
+    with pytest.raises(ConfigError) as info:
+        check_window({**case, "rpm": 1e5})
+    message = str(info.value)
+    assert message.startswith("rpm: 100000 rev/min") and "allowed: 0 < rpm <=" in message
+    limit = float(message.split("rpm <=")[1].replace("about", "").split()[0])
+    assert 6000 < limit < 1e5
+    assert window_fill({**case, "rpm": limit * 0.9999}).complete
+    if fidelity == "thesis":  # before_end raises while building the window, see below
+        assert not window_fill({**case, "rpm": limit * 1.0001}).complete
+    else:
+        with pytest.raises(ConfigError, match="do not fit"):
+            window_fill({**case, "rpm": limit * 1.0001})
+
+
+def test_a_stalled_float32_clock_is_replayed_without_looping(make_case):
+    """Beyond T = 16 s, T + D1*.5 rounds back to T in float32: the listing's clock stops and
+    the run goes on to max_steps. The replay detects it and agrees with the kernel."""
+    case = make_case("free_end", 100, "thesis")  # T9 = 90 s: never reached by the drifting T
+    case["solver"].update(t_skip=15.9, n_samples=4, sample_every=5_000_000, sample_offset=1)
+    fill = window_fill(case)
+    result = simulate(case)
+    assert fill.recorded == len(result.step) and fill.last_step == result.n_steps
+    assert result.listing_time[-1] == result.listing_time[-2]  # the clock stood still

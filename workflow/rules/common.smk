@@ -13,7 +13,7 @@ from thesis_repro.storage.layout import run_file
 from thesis_repro.storage import tracking
 
 try:
-    SETTINGS = load_workflow_config(config)
+    SETTINGS = load_workflow_config(config, command_line=workflow.config_settings.config)
     tracking.check_workflow(SETTINGS)  # every case's window and analysis settings, before any job
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")

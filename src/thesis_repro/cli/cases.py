@@ -18,12 +18,13 @@ def command_simulate(args: argparse.Namespace) -> int:
     if args.fidelity not in config["fidelity_table"]:
         raise ConfigError(f"--fidelity: {args.fidelity!r}; allowed: {', '.join(fidelities)}")
     try:
-        cases = prepare_cases(config, args.design, args.fidelity, [args.rpm], args.set)
+        cases = prepare_cases(config, args.design, args.fidelity, [args.rpm], args.set,
+                              allow_incomplete=args.allow_incomplete)
     except ValueError as error:  # window does not fit
         if isinstance(error, ConfigError):
             raise
         raise ConfigError(str(error)) from None
-    run_cases(cases, [args.output])
+    run_cases(cases, [args.output], allow_incomplete=args.allow_incomplete)
     return 0
 
 
@@ -53,6 +54,10 @@ def add_commands(commands, add_config_argument) -> None:
                           help="override a config value, e.g. --set bdamp=30 --set t_skip=0.9 "
                                "(design parameter, solver setting, switch, or a dotted path)")
     simulate.add_argument("-o", "--output", type=Path, required=True, help="output NetCDF file")
+    simulate.add_argument("--allow-incomplete", action="store_true",
+                          help="run and write the file even if the output window cannot fill before the run ends "
+                               "(recorded as the attribute window_incomplete_allowed = 1); by default such a speed "
+                               "is rejected before the simulation")
     add_config_argument(simulate)
     simulate.set_defaults(handler=command_simulate)
 

@@ -3,7 +3,8 @@
 ``simulate`` and ``designs`` (:mod:`thesis_repro.cli.cases`), ``stats`` and ``diff``
 (:mod:`thesis_repro.cli.results`), ``runs`` (:mod:`thesis_repro.cli.runs`), ``report``
 (:mod:`thesis_repro.cli.report`). A configuration problem ends with exit status 2 and one
-line naming the field; a diverged case with exit status 3; never with a traceback.
+line naming the field; a diverged case with exit status 3; a run whose output window did not
+fill with exit status 4; never with a traceback.
 """
 
 from __future__ import annotations
@@ -13,10 +14,11 @@ import sys
 from pathlib import Path
 
 from thesis_repro.cli import cases, report, results, runs
-from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError
+from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError, WindowIncompleteError
 
 EXIT_CONFIG = 2
 EXIT_DIVERGED = 3
+EXIT_INCOMPLETE = 4
 
 
 def _add_config_argument(parser: argparse.ArgumentParser) -> None:
@@ -46,6 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     except DivergenceError as error:
         print(f"thesis-repro: diverged: {error}; no output written", file=sys.stderr)
         return EXIT_DIVERGED
+    except WindowIncompleteError as error:
+        print(f"thesis-repro: window incomplete: {error} (--allow-incomplete keeps such a run)", file=sys.stderr)
+        return EXIT_INCOMPLETE
 
 
 if __name__ == "__main__":

@@ -91,16 +91,55 @@ def _field_path(parts) -> str:
     return ".".join(str(p) for p in parts) or "(top level)"
 
 
-def validate_against_schema(document: object, schema_name: str, source: str) -> None:
-    """Validate ``document`` with ``workflow/schemas/<schema_name>.schema.yaml``.
+def validate_against_schema(document: object, schema_name: str, source: str,
+                            key_sources: dict[str, str] | None = None) -> None:
+    """Validate ``document`` with ``thesis_repro/config/schemas/<schema_name>.schema.yaml``.
 
-    Raises :class:`ConfigError` listing every violation as ``source: field: message``.
+    Raises :class:`ConfigError` listing every violation as ``source: field: message``; a
+    top-level key of ``key_sources`` is named by its own source (e.g. ``snakemake --config``).
     """
     validator = jsonschema.Draft202012Validator(_schema(schema_name))
     errors = sorted(validator.iter_errors(document), key=lambda e: list(map(str, e.absolute_path)))
     if errors:
-        lines = [f"{source}: {_field_path(e.absolute_path)}: {e.message}" for e in errors]
+        key_sources = key_sources or {}
+        lines = [f"{key_sources.get(next(iter(e.absolute_path), None), source)}: "
+                 f"{_field_path(e.absolute_path)}: {e.message}" for e in errors]
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
+
+
+def _typed(text: str, schema: dict) -> object:
+    """``text`` read as YAML when that gives the number, integer or boolean ``schema`` asks for."""
+    wanted = schema.get("type")
+    if wanted not in ("number", "integer", "boolean"):
+        return text
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    if wanted == "boolean":
+        return value if isinstance(value, bool) else text
+    if isinstance(value, str):  # YAML 1.1 reads 2e6 as a string
+        try:
+            value = float(value)
+        except ValueError:
+            return text
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return text
+    return value if wanted == "number" or isinstance(value, int) else text
+
+
+def coerce_to_schema(document: object, schema: dict) -> object:
+    """A copy of ``document`` whose text values are read as the numbers, integers or booleans
+    the JSON ``schema`` asks for (``snakemake --config`` passes every value of a list as text:
+    ``speeds_rpm=[4000]`` arrives as ``['4000']``). Other values are left for the validation."""
+    if isinstance(document, str):
+        return _typed(document, schema)
+    if isinstance(document, dict):
+        properties = schema.get("properties", {})
+        return {key: coerce_to_schema(value, properties.get(key, {})) for key, value in document.items()}
+    if isinstance(document, list):
+        return [coerce_to_schema(value, schema.get("items", {})) for value in document]
+    return document
 
 
 def validate_design(name: str, design: object, source: str) -> None:
@@ -174,14 +213,18 @@ def _read_designs(files: list[Path]) -> dict:
     return designs
 
 
-def load_config(path: Path | str | None = None, overrides: dict | None = None) -> dict:
+def load_config(path: Path | str | None = None, overrides: dict | None = None,
+                command_line: dict | None = None) -> dict:
     """Load and validate the workflow configuration and the data files it names.
 
     The shipped defaults (:data:`DEFAULT_CONFIG`), then the user's file ``path`` (if any),
     then ``overrides`` (top-level workflow keys, as Snakemake's ``config`` gives them) are
     merged with :func:`merge_config`. Returns a dict with the workflow keys plus ``model``,
     ``fidelity_table`` and ``design_table`` (the parsed data files) and ``sources`` (their
-    paths; ``designs`` lists every designs file).
+    paths; ``designs`` lists every designs file). ``command_line`` are the values given as
+    ``snakemake --config KEY=VALUE`` (already part of ``overrides``): an error in one of them
+    names ``snakemake --config`` as its source. Text values are typed as the schema says
+    (:func:`coerce_to_schema`).
     """
     config = read_yaml(DEFAULT_CONFIG)
     source = f"{DEFAULT_CONFIG}"
@@ -194,7 +237,9 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None) -
     if overrides:
         config = merge_config(config, overrides)
         source = "the workflow configuration (config/config.yaml, --configfile, --config)" if path is None else source
-    validate_against_schema(config, "config", source)
+    config = coerce_to_schema(config, _schema("config"))
+    key_sources = {key: f"snakemake --config {key}={value!r}" for key, value in (command_line or {}).items()}
+    validate_against_schema(config, "config", source, key_sources)
     sources = {key: _data_files(config, key) for key in ("model", "fidelities", "designs")}
     model_file, fidelities_file = sources["model"][-1], sources["fidelities"][-1]
     model = read_yaml(model_file)
@@ -234,15 +279,37 @@ def _model_point_lists(model: dict):
             yield f"excitation.firing.{scheme}.{i}.point", [entry["point"]]
 
 
-def load_workflow_config(snakemake_config: dict) -> dict:
+def load_workflow_config(snakemake_config: dict, command_line: dict | None = None) -> dict:
     """The configuration as the Snakemake workflow sees it: the shipped defaults with
     Snakemake's ``config`` (``config/config.yaml``, ``--configfile``, ``--config``) merged
-    on top, then validated like :func:`load_config`."""
-    return load_config(None, overrides=snakemake_config)
+    on top, then validated like :func:`load_config`; ``command_line`` are the ``--config``
+    values (``workflow.config_settings.config``), named as the source of their errors."""
+    return load_config(None, overrides=snakemake_config, command_line=command_line)
+
+
+#: The kernel's step and sample counters are int64: no integer setting may exceed this.
+INT64_MAX = 2**63 - 1
+
+
+def check_finite(document: object, source: str, path: tuple = ()) -> None:
+    """Every number in ``document`` (nested mappings and lists) must be finite, and every
+    integer fit the kernel's int64 counters; raises :class:`ConfigError` naming the field
+    (JSON schemas accept NaN and infinity as numbers)."""
+    if isinstance(document, dict):
+        for key, value in document.items():
+            check_finite(value, source, (*path, key))
+    elif isinstance(document, list):
+        for index, value in enumerate(document):
+            check_finite(value, source, (*path, index))
+    elif isinstance(document, float) and not math.isfinite(document):
+        raise ConfigError(f"{source}: {_field_path(path)}: {document!r} is not a finite number")
+    elif isinstance(document, int) and not isinstance(document, bool) and abs(document) > INT64_MAX:
+        raise ConfigError(f"{source}: {_field_path(path)}: {document!r} is too large; allowed: at most {INT64_MAX}")
 
 
 def _check_model_points(model: dict, source: str) -> None:
-    """Every mass point named in the model must exist (1 … shaft.n_points)."""
+    """Every number of the model must be finite and every mass point named in it exist (1 … shaft.n_points)."""
+    check_finite(model, source)
     n = model["shaft"]["n_points"]
     for field, points in _model_point_lists(model):
         for point in points:
@@ -255,6 +322,7 @@ def _check_fidelity(name: str, fidelity: dict, model: dict, source: str) -> None
     """Cross-field checks that a schema cannot express."""
     solver = fidelity["solver"]
     where = f"{source}: {name}.solver"
+    check_finite(solver, source, (name, "solver"))
     if solver["sample_offset"] >= solver["sample_every"]:
         raise ConfigError(f"{where}: sample_offset ({solver['sample_offset']}) must be smaller than "
                           f"sample_every ({solver['sample_every']})")

@@ -120,9 +120,10 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
     if not path.is_file():
         raise StatisticsError(f"{path}: no such file")
     try:
-        dataset = xr.open_dataset(path)
-    except (OSError, ValueError) as error:
-        raise StatisticsError(f"{path}: not a readable NetCDF file ({error})") from None
+        dataset = xr.open_dataset(path, engine="netcdf4")
+    except (OSError, ValueError):
+        raise StatisticsError(f"{path}: not a NetCDF file of thesis-repro (a case file written by "
+                              f"'thesis-repro simulate' or the workflow)") from None
     with dataset:
         missing = [key for key in ("design", "rpm", "fidelity", "status", "config_hash") if key not in dataset.attrs]
         if "displacement" not in dataset or missing:

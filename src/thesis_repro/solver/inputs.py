@@ -16,11 +16,15 @@ from typing import NamedTuple
 
 import numpy as np
 
+from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.base import Assembly
 from thesis_repro.model.absorbers.registry import assemble
 from thesis_repro.model.crankshaft import build_crankshaft
 from thesis_repro.model.excitation import ForceParameters, firing_phases, force_parameters
 from thesis_repro.solver import kernel
+
+#: The kernel counts RK4 steps in int64: no run is longer.
+MAX_STEPS = int(np.iinfo(np.int64).max)
 
 
 def run_end_time(case: dict) -> float:
@@ -32,16 +36,41 @@ def window_steps(case: dict) -> tuple[int, int]:
     """(first_sample_step, max_steps) of the case's output window."""
     solver = case["solver"]
     every, offset, count = solver["sample_every"], solver["sample_offset"], solver["n_samples"]
-    end_steps = int(math.floor(run_end_time(case) / solver["dt"] + 1e-9))
+    end = run_end_time(case) / solver["dt"]
+    end_steps = int(math.floor(end + 1e-9)) if end < MAX_STEPS else MAX_STEPS
     if solver["window"] == "before_end":
         last = ((end_steps - offset) // every) * every + offset
         first = last - (count - 1) * every
         if first < 1:
-            raise ValueError(f"solver.window before_end: {count} samples every {every} steps do not fit "
-                             f"in {end_steps} steps ({solver['revolutions']} revolutions at {case['rpm']} rev/min)")
+            shortest = (count - 1) * every + 1  # the first sample at step 1 or later
+            needed_steps = shortest + (offset - shortest) % every
+            limit = 60.0 * solver["revolutions"] / (needed_steps * solver["dt"])
+            raise ConfigError(f"rpm: {case['rpm']:g} rev/min: solver.window before_end: {count} samples every "
+                              f"{every} steps do not fit in {end_steps} steps ({solver['revolutions']} revolutions); "
+                              f"allowed: 0 < rpm <= {limit:.6g} rev/min with these solver settings")
         return first, last
     # after_skip: the drifting time T runs slower than real time; allow for it generously.
-    return 0, 2 * end_steps + 10 * every
+    return 0, min(2 * end_steps + 10 * every, MAX_STEPS)
+
+
+def kernel_clock(case: dict) -> tuple[kernel.Settings, kernel.Options]:
+    """The kernel's settings (s, in, rev/min, in the working dtype) and integer options of a
+    case: its clock, output window and stopping rules (see :mod:`thesis_repro.solver.window`)."""
+    switches, solver = case["switches"], case["solver"]
+    f = np.dtype(np.float32 if switches["float32"] else np.float64).type
+    first_step, max_steps = window_steps(case)
+    settings = kernel.Settings(
+        f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
+        f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
+        f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
+        f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
+    )
+    options = kernel.Options(
+        int(solver["sample_every"]), int(solver["sample_offset"]), int(first_step),
+        int(solver["n_samples"]), int(max_steps), bool(switches["integer_moments"]),
+        bool(switches["time_drift"]), bool(switches["first_stage_zero_force"]),
+    )
+    return settings, options
 
 
 class KernelInputs(NamedTuple):
@@ -71,7 +100,6 @@ def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
     """The kernel inputs of a case and the absorber assembly they were built from."""
     switches, solver = case["switches"], case["solver"]
     dtype = np.float32 if switches["float32"] else np.float64
-    f = np.dtype(dtype).type
     listing_pi = switches["listing_pi"]
     model = build_crankshaft(case["model"], dtype, listing_pi=listing_pi,
                              crank_web_masses=switches["crank_web_masses"])
@@ -88,18 +116,7 @@ def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
     coef = np.zeros((len(couplings), 4), dtype=dtype)
     for row, c in enumerate(couplings):
         coef[row, :len(c.coefficients)] = [dtype(v) for v in c.coefficients]
-    first_step, max_steps = window_steps(case)
-    settings = kernel.Settings(
-        f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
-        f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
-        f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
-        f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
-    )
-    options = kernel.Options(
-        int(solver["sample_every"]), int(solver["sample_offset"]), int(first_step),
-        int(solver["n_samples"]), int(max_steps), bool(switches["integer_moments"]),
-        bool(switches["time_drift"]), bool(switches["first_stage_zero_force"]),
-    )
+    settings, options = kernel_clock(case)
     n_dof = 2 * n + extra_inertia.shape[0]
     return KernelInputs(
         q=np.zeros(n_dof, dtype=dtype), u=np.zeros(n_dof, dtype=dtype), chain=kernel.chain_matrix(chain),

@@ -48,8 +48,12 @@ def _attr(value):
     return json.dumps(value)
 
 
-def result_dataset(result: SimulationResult, case: dict) -> xr.Dataset:
-    """An :class:`xarray.Dataset` of one case with CF-style attributes and provenance."""
+def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool = False) -> xr.Dataset:
+    """An :class:`xarray.Dataset` of one case with CF-style attributes and provenance.
+
+    ``allow_incomplete`` (the user asked to keep a run whose window did not fill) is recorded
+    as the attribute ``window_incomplete_allowed`` (0 or 1).
+    """
     n = result.n_points
     points = np.arange(1, n + 1, dtype=np.int32)
     data_vars = {
@@ -83,6 +87,7 @@ def result_dataset(result: SimulationResult, case: dict) -> xr.Dataset:
         "rpm_units": "rev/min",
         "fidelity": case["fidelity"],
         "status": result.status,
+        "window_incomplete_allowed": int(allow_incomplete),
         "n_steps": result.n_steps,
         "wall_time_s": result.wall_time_s,
         "us_per_step": result.us_per_step,

@@ -8,7 +8,7 @@ from dataclasses import asdict
 
 from thesis_repro.config.case import case_config
 from thesis_repro.errors import ConfigError
-from thesis_repro.solver.inputs import window_steps
+from thesis_repro.solver.window import check_window
 from thesis_repro.spectral import band_bins, window_analysis, window_statistics
 
 # --------------------------------------------------------------------------------------------
@@ -76,20 +76,23 @@ def check_workflow(settings: dict) -> None:
     """Check every case of a workflow configuration before any job is scheduled.
 
     For each fidelity × design × speed of ``settings`` (from
-    :func:`thesis_repro.config.loader.load_workflow_config`): the output window fits the run and
-    :func:`check_analysis_settings` passes. Raises :class:`ConfigError` naming the file,
-    the entry and the field.
+    :func:`thesis_repro.config.loader.load_workflow_config`): the output window fills before
+    the run ends (:func:`thesis_repro.solver.window.check_window`; it depends on the fidelity's
+    solver settings and the speed, not on the design) and :func:`check_analysis_settings`
+    passes. Raises :class:`ConfigError` naming the file, the entry and the field.
     """
     fidelities_file = settings.get("sources", {}).get("fidelities", "fidelities file")
     for fidelity in settings["fidelities"]:
-        for design in settings["designs"]:
-            for rpm in settings["speeds_rpm"]:
+        for rpm in settings["speeds_rpm"]:
+            for index, design in enumerate(settings["designs"]):
                 case = case_config(settings, design, rpm, fidelity)
-                try:
-                    window_steps(case)
-                except ValueError as error:
-                    raise ConfigError(f"{fidelities_file}: {fidelity}.solver: {error} (design {design!r})") from None
                 check_analysis_settings(case, settings)
+                if index == 0:
+                    try:
+                        check_window(case)
+                    except ValueError as error:
+                        raise ConfigError(f"{fidelities_file}: {fidelity}.solver: {error} (design {design!r})") \
+                            from None
 
 
 def case_metrics(case: dict, result, dataset) -> tuple[dict[str, float], dict | None]:
