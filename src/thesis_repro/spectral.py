@@ -456,9 +456,9 @@ def case_statistics(
     dataset:
         An :class:`xarray.Dataset` (duck-typed: anything with
         ``dataset[variable].sel(point=p).values``) holding ``variable`` with dims
-        ``("time", "point")`` and an integer ``point`` coordinate numbering mass points from 1.
+        ``("sample", "point")`` and an integer ``point`` coordinate numbering mass points from 1.
         Displacement in inch, one sample every 200 us of RK4 time. The time coordinate is not
-        used: the PSPlot convention assumes ``sample_rate_hz``. The ``time`` dimension must
+        used: the PSPlot convention assumes ``sample_rate_hz``. The ``sample`` dimension must
         hold exactly ``n_samples`` samples (the analysis window).
     points:
         Mass-point numbers (the ``point`` coordinate *labels*, not positions; thesis: 10, 19).
@@ -509,7 +509,7 @@ def case_statistics(
             ) from None
         if values.ndim != 1:
             raise ValueError(
-                f"{variable} at point {p} must be 1-D along 'time', got shape {values.shape}"
+                f"{variable} at point {p} must be 1-D along 'sample', got shape {values.shape}"
             )
         stats = band_statistics(
             values,

@@ -17,13 +17,13 @@ def test_simulate_writes_netcdf_with_provenance(tmp_path, capsys):
     assert main(["simulate", "ideal_10", "--rpm", "6000", "--set", "n_samples=64", "-o", str(output)]) == 0
     assert "us/step" in capsys.readouterr().err  # progress line
     with xr.open_dataset(output) as ds:
-        assert ds["displacement"].dims == ("time", "point")
+        assert ds["displacement"].dims == ("sample", "point")
         assert ds["displacement"].attrs["units"] == "in"
         assert ds["rotation"].attrs["units"] == "rad"
         assert ds["time"].attrs["units"] == "s"
         assert ds["displacement"].dtype == np.float32
         assert list(ds["point"].values) == list(range(1, 20))
-        assert ds.sizes["time"] == 64
+        assert ds.sizes["sample"] == 64
         assert ds.attrs["design"] == "ideal_10"
         assert ds.attrs["fidelity"] == "thesis"
         assert ds.attrs["rpm"] == 6000
@@ -101,7 +101,7 @@ def test_allow_incomplete_writes_the_short_window_and_records_the_choice(tmp_pat
     with xr.open_dataset(output) as ds:
         assert ds.attrs["status"] == "window_incomplete"
         assert ds.attrs["window_incomplete_allowed"] == 1
-        assert 0 < ds.sizes["time"] < 4096
+        assert 0 < ds.sizes["sample"] < 4096
 
 
 def test_a_run_that_still_ends_incomplete_fails_and_writes_nothing(tmp_path, capsys, monkeypatch):

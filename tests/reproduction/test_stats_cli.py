@@ -93,7 +93,7 @@ def test_stats_of_a_file_that_is_not_a_case(tmp_path, capsys):
 
 def test_stats_of_an_incomplete_window(run_file, tmp_path, capsys):
     with xr.open_dataset(run_file) as dataset:
-        short = dataset.isel(time=slice(0, 1000)).load()
+        short = dataset.isel(sample=slice(0, 1000)).load()
     short.attrs["status"] = "window_incomplete"
     path = tmp_path / "short.nc"
     short.to_netcdf(path)

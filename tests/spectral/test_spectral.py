@@ -284,7 +284,7 @@ def synthetic_case(n_time: int = N, point_order=None):
     displacement = np.stack(columns, axis=1).astype(np.float32)  # inch, single precision
     time = 0.7 + 200e-6 * np.arange(1, n_time + 1)  # s; not used by the PSPlot convention
     ds = xr.Dataset(
-        {"displacement": (("time", "point"), displacement, {"units": "in"})},
+        {"displacement": (("sample", "point"), displacement, {"units": "in"})},
         coords={"time": time, "point": points},
     )
     return ds, displacement, points

@@ -233,7 +233,7 @@ def test_simulate_without_a_store_records_nothing(tmp_path, monkeypatch):
 def test_incomplete_window_has_no_metrics(make_case):
     case = make_case("free_end", 6000, "thesis")
     case["solver"]["n_samples"] = 64
-    dataset = xr.Dataset({"displacement": (("time", "point"), [[0.0] * 19] * 32)},
+    dataset = xr.Dataset({"displacement": (("sample", "point"), [[0.0] * 19] * 32)},
                          coords={"point": list(range(1, 20))})
     assert tracking.case_metrics(case, fake_result("window_incomplete"), dataset) == ({}, None)
     assert tracking.case_metrics(case, fake_result("ok"), dataset) == ({}, None)  # 32 of 64 samples

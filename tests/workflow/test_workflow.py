@@ -38,7 +38,7 @@ def test_small_workflow_writes_one_file_per_case(tmp_path):
     for fidelity in ("thesis", "corrected"):
         path = tmp_path / "results" / "runs" / fidelity / "ideal_10" / "6000.nc"
         with xr.open_dataset(path) as ds:
-            assert ds.sizes["time"] == 4096
+            assert ds.sizes["sample"] == 4096
             assert ds.attrs["fidelity"] == fidelity
             assert ds.attrs["status"] == "ok"
 

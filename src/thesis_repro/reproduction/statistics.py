@@ -31,7 +31,7 @@ from thesis_repro.errors import StatisticsError
 from thesis_repro.spectral import THESIS_POINTS, band_peaks, file_window_analysis, window_statistics
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import design_table_paths, record_path
-from thesis_repro.storage.netcdf import write_atomic
+from thesis_repro.storage.netcdf import cf_attributes, write_atomic
 from thesis_repro.storage.run_records import read_run_record
 
 __all__ = [
@@ -185,15 +185,22 @@ def write_design_table(cases: list[RunStatistics], directory: Path | str, design
             "variant": (("case",), np.array([c.variant for c in cases], dtype=object)),
             "status": (("case",), np.array([c.status for c in cases], dtype=object)),
             "config_hash": (("case",), np.array([c.config_hash for c in cases], dtype=object)),
-            "t_skip": (("case",), np.array([c.t_skip for c in cases]), {"units": "s"}),
+            "t_skip": (("case",), np.array([c.t_skip for c in cases]),
+                       {"units": "s", "long_name": "skipped listing time T before the output window"}),
             "peak_case": (("peak",), np.array(case_index, dtype=np.int32), {"long_name": "index along case"}),
-            "peak_point": (("peak",), np.array([r["point"] for r in peak_rows], dtype=np.int32)),
+            "peak_point": (("peak",), np.array([r["point"] for r in peak_rows], dtype=np.int32),
+                           {"long_name": "mass point of the peak"}),
             "peak_frequency": (("peak",), np.array([r["frequency_hz"] for r in peak_rows], dtype=np.float64),
-                               {"units": "Hz"}),
-            "peak_amplitude": (("peak",), np.array([r["amplitude"] for r in peak_rows], dtype=np.float64), inch),
+                               {"units": "Hz", "long_name": "frequency of the peak"}),
+            "peak_amplitude": (("peak",), np.array([r["amplitude"] for r in peak_rows], dtype=np.float64),
+                               {**inch, "long_name": "FFT amplitude of the peak"}),
         },
-        coords={"rpm": (("case",), np.array([c.rpm for c in cases]), {"units": "rev/min"})},
+        # UDUNITS has no "rev/min": "revolution/min" is the same unit, spelled as CF accepts it
+        coords={"rpm": (("case",), np.array([c.rpm for c in cases]),
+                        {"units": "revolution/min", "long_name": "engine speed"})},
         attrs={"title": f"thesis-repro: statistics of design {design}", "design": design,
+               **cf_attributes(f"band statistics of design {design} tabulated",
+                               "the thesis-repro case files named by the variable file"),
                "fidelities": ",".join(sorted({c.fidelity for c in cases}))},
     )
     write_text_atomic(_csv_text(ROW_FIELDS, [c.row() for c in cases]), rows_path)

@@ -2,9 +2,9 @@
 
 Layout of ``results/runs/{fidelity}/{design}/{rpm}.nc``:
 
-* dimensions ``time`` (samples) and ``point`` (mass points 1…n), and ``absorber_dof``
-  when the absorber adds rotational DOFs;
-* coordinates ``time`` (true time t = step × dt, s), ``point``, ``step``;
+* dimensions ``sample`` (the output samples) and ``point`` (mass points 1…n), and
+  ``absorber_dof`` when the absorber adds rotational DOFs;
+* coordinates ``time`` (true time t = step × dt, s; along ``sample``), ``point``, ``step``;
 * data variables ``displacement`` (in) and ``rotation`` (rad) of every point,
   ``listing_time`` (the program's T, s, which drifts in float32), and
   ``absorber_rotation`` (rad) for extra DOFs;
@@ -34,7 +34,15 @@ from thesis_repro.config.case import config_hash
 from thesis_repro.solver.simulate import SimulationResult
 from thesis_repro.storage.provenance import code_version, host, package_versions
 
-FORMAT_VERSION = "1"
+FORMAT_VERSION = "2"  # 2: dimension sample (was time), CF-1.8 compliant
+
+
+def cf_attributes(history: str, source: str) -> dict:
+    """The CF-1.8 global attributes of every NetCDF file of thesis-repro: ``Conventions``,
+    ``history`` (UTC time stamp, what wrote the file, the package version) and ``source``."""
+    created = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+    return {"Conventions": "CF-1.8", "history": f"{created} {history} (thesis-repro {package_versions()['thesis-repro']})",
+            "source": source}
 
 
 def _attr(value):
@@ -48,6 +56,13 @@ def _attr(value):
     return json.dumps(value)
 
 
+def _int32(values: np.ndarray, name: str) -> np.ndarray:
+    """``values`` as int32 (CF 1.8 has no 64-bit integers); a value beyond int32 raises ValueError."""
+    if values.size and int(np.abs(values).max()) > np.iinfo(np.int32).max:
+        raise ValueError(f"{name}: {int(np.abs(values).max())} does not fit the int32 of a CF-1.8 NetCDF file")
+    return values.astype(np.int32)
+
+
 def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool = False) -> xr.Dataset:
     """An :class:`xarray.Dataset` of one case with CF-style attributes and provenance.
 
@@ -57,29 +72,31 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
     n = result.n_points
     points = np.arange(1, n + 1, dtype=np.int32)
     data_vars = {
-        "displacement": (("time", "point"), result.displacement, {
+        "displacement": (("sample", "point"), result.displacement, {
             "units": "in", "long_name": "vertical displacement of the mass point"}),
-        "rotation": (("time", "point"), result.rotation, {
+        "rotation": (("sample", "point"), result.rotation, {
             "units": "rad", "long_name": "rotation (slope) of the mass point"}),
-        "listing_time": (("time",), result.listing_time, {
+        "listing_time": (("sample",), result.listing_time, {
             "units": "s", "long_name": "time variable T of the program at the sample",
             "comment": "accumulated as T = T + D1*.5 in the working precision; in float32 it runs at "
                        "0.953674 x real time for 0.5 s <= T < 8 s (time_drift switch)"}),
     }
     coords = {
-        "time": ("time", result.true_time, {"units": "s", "long_name": "time since start, t = step * dt",
-                                            "standard_name": "time"}),
+        # elapsed model time, not a calendar: units "s" and neither standard_name "time" nor
+        # axis "T", with which CF 4.4 asks for "<unit> since <epoch>" (README, Outputs)
+        "time": ("sample", result.true_time, {"units": "s", "long_name": "time since start, t = step * dt"}),
         "point": ("point", points, {"long_name": "mass point number (1 = pulley end)", "units": "1"}),
-        "step": ("time", result.step, {"long_name": "RK4 step number of the sample", "units": "1"}),
+        "step": ("sample", _int32(result.step, "step"), {"long_name": "RK4 step number of the sample", "units": "1"}),
     }
     if result.extra_dof_names:
-        data_vars["absorber_rotation"] = (("time", "absorber_dof"), result.positions[:, 2 * n:], {
+        data_vars["absorber_rotation"] = (("sample", "absorber_dof"), result.positions[:, 2 * n:], {
             "units": "rad", "long_name": "rotation of the absorber's extra degrees of freedom"})
         coords["absorber_dof"] = ("absorber_dof", list(result.extra_dof_names))
     attrs = {
         "title": f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
                  f"{case['fidelity']} fidelity",
-        "Conventions": "CF-1.8",
+        **cf_attributes(f"{case['design']} at {case['rpm']} rev/min ({case['fidelity']}) simulated",
+                        "W. S. Pope (1997), Appendix A listings; see docs/fidelity-switches.md"),
         "format_version": FORMAT_VERSION,
         "design": case["design"],
         "design_type": case["absorber"]["type"],
@@ -94,13 +111,12 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
         "config_hash": config_hash(case),
         "config_json": json.dumps(case, sort_keys=True),
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "source": "W. S. Pope (1997), Appendix A listings; see docs/fidelity-switches.md",
     }
     attrs.update({f"switch_{k}": _attr(v) for k, v in case["switches"].items()})
     attrs.update({f"solver_{k}": _attr(v) for k, v in case["solver"].items()})
     attrs.update({f"design_{k}": _attr(v) for k, v in case["absorber"].items() if k not in ("title", "description")})
     attrs.update({f"code_{k}": _attr(v) for k, v in code_version().items()})
-    attrs.update({f"version_{k}": v for k, v in package_versions().items()})
+    attrs.update({f"version_{k.replace('-', '_')}": v for k, v in package_versions().items()})  # CF 2.3 names
     attrs.update({f"host_{k}": _attr(v) for k, v in host().items()})
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
@@ -124,8 +140,10 @@ def write_atomic(dataset: xr.Dataset, path: Path | str) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    # CF 2.5.1: no _FillValue on coordinate variables (xarray adds NaN to float ones)
+    encoding = {name: {"_FillValue": None} for name in dataset.coords if dataset[name].dtype.kind == "f"}
     try:
-        dataset.to_netcdf(temporary, engine="netcdf4")
+        dataset.to_netcdf(temporary, engine="netcdf4", encoding=encoding)
         os.replace(temporary, path)
     finally:
         if temporary.exists():

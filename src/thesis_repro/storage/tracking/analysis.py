@@ -104,7 +104,7 @@ def case_metrics(case: dict, result, dataset) -> tuple[dict[str, float], dict | 
     """
     settings = analysis_settings(case)
     solver = case["solver"]
-    if result.status != "ok" or dataset.sizes.get("time") != settings["n_samples"]:
+    if result.status != "ok" or dataset.sizes.get("sample") != settings["n_samples"]:
         return {}, None
     try:
         metrics = window_statistics(dataset, window_analysis(solver["n_samples"], solver["sample_every"],
