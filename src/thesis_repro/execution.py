@@ -61,7 +61,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
             check_window(case)
     log = sys.stderr if log is None else log
     written = []
-    for index, (case, output) in enumerate(zip(cases, outputs), start=1):
+    for index, (case, output) in enumerate(zip(cases, outputs, strict=True), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
         print(f"{label}: simulating ...", file=log, flush=True)
         start = time.perf_counter()

@@ -29,6 +29,12 @@ from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
 
 
+def results_dir(snakemake_config: dict) -> str:
+    """The workflow's results directory: ``results_dir`` of Snakemake's ``config`` (the shipped
+    config/config.yaml sets it; ``results`` when unset, as workflow/rules/common.smk says)."""
+    return str(snakemake_config.get("results_dir", "results"))
+
+
 def _configurations(snakemake_config: dict):
     config = load_workflow_config(snakemake_config)
     return config, load_report_settings(config)
@@ -128,8 +134,8 @@ def report_job(snakemake_config: dict, results_dir: str, output: str, log_path: 
 def guarded_job(log_path: str, work) -> None:
     """Run ``work(log)`` for a Snakemake job with its log file open.
 
-    A configuration error, a bad value, a run whose window did not fill or a tracking-store problem ends the process with
-    exit status 1 and a one-line message in the log and on stderr instead of a traceback.
+    A configuration error, a bad value, a run whose window did not fill or a tracking-store
+    problem ends the process with exit status 1 and a one-line message in the log and on stderr instead of a traceback.
     """
     with open(log_path, "w") as log:
         try:

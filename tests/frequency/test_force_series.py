@@ -34,7 +34,7 @@ def quadrature_coefficient(params, k):
     for part, sign in ((np.cos, 1.0), (np.sin, -1.0)):
         def integrand(t, part=part):
             return connecting_rod_force(t, params) * part(k * t / 2)
-        for a, b in zip(edges[:-1], edges[1:]):
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
             a_in, b_in = np.nextafter(a, np.inf), np.nextafter(b, -np.inf)
             if a == 0.0:  # region 1: the principal value near the pole, then the rest
                 total += sign * quad(lambda t: integrand(t) * (t - theta0), 0.0, 1e-3, weight="cauchy",

@@ -49,7 +49,7 @@ def linear_step(model, q, u, h):
     k2 = rates(q + h / 2 * k1[0], u + h / 2 * k1[1])
     k3 = rates(q + h / 2 * k2[0], u + h / 2 * k2[1])
     k4 = rates(q + h * k3[0], u + h * k3[1])
-    return tuple(x + h * (a + d + 2 * (c + b)) / 6 for x, a, b, c, d in zip((q, u), k1, k2, k3, k4))
+    return tuple(x + h * (a + d + 2 * (c + b)) / 6 for x, a, b, c, d in zip((q, u), k1, k2, k3, k4, strict=True))
 
 
 def step_mismatch(inputs, model, rng):

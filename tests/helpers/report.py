@@ -36,7 +36,7 @@ DESIGNS = ["free_end", "ideal_100", "elastomer_1"]
 SPEEDS = [4000, 4500]
 ABLATED = "firing"
 
-_BUILT: dict[str, "SmallResults"] = {}
+_BUILT: dict[str, SmallResults] = {}
 
 
 class SmallResults:

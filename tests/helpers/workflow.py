@@ -38,7 +38,7 @@ def small_config(directory: Path, solver_changes: dict | None = None, **changes)
     """Write the small workflow configuration (and its fidelities file) into ``directory``."""
     directory.mkdir(parents=True, exist_ok=True)
     fidelities = yaml.safe_load((REPO_ROOT / "config" / "fidelities.yaml").read_text())
-    for name, entry in fidelities.items():
+    for entry in fidelities.values():
         entry["solver"].update(revolutions=60, n_samples=512)
         entry["solver"].update(solver_changes or {})
     fidelities["thesis"]["solver"]["t_skip"] = 0.3
@@ -72,9 +72,22 @@ def run(workdir: Path, *args: str, targets=RECORDS) -> subprocess.CompletedProce
                           timeout=TIMEOUT_S, env=environment())
 
 
+def simulating_a_later_case(workdir: Path) -> bool:
+    """True when a simulate job's log shows it simulating its second case and not yet its last:
+    its first case file is written, and the job still has a whole case to come, so the
+    workflow cannot be finished (the progress lines of :func:`thesis_repro.execution.run_cases`)."""
+    last = f"[{len(SPEEDS)}/{len(SPEEDS)}]"
+    for log in (workdir / "results" / "logs" / "simulate").rglob("*.log"):
+        text = log.read_text()
+        if f"[2/{len(SPEEDS)}]" in text and "simulating" in text and last not in text:
+            return True
+    return False
+
+
 def run_and_kill(workdir: Path, signal_number: int, *args: str) -> tuple[int, list[str]]:
-    """Start ``snakemake -j2`` in ``workdir``, wait until the first result file appears, then
-    send ``signal_number`` to snakemake and its jobs (its process group, as Ctrl-C does).
+    """Start ``snakemake -j2`` in ``workdir``, wait until a job provably runs with work left
+    (:func:`simulating_a_later_case`), then send ``signal_number`` to snakemake and its jobs
+    (its process group, as Ctrl-C does). The moment is the test's, not a race with the jobs.
 
     Returns the exit status and the target files that existed when the signal was sent.
     """
@@ -83,10 +96,10 @@ def run_and_kill(workdir: Path, signal_number: int, *args: str) -> tuple[int, li
                                start_new_session=True, env=environment())
     deadline = time.monotonic() + TIMEOUT_S
     try:
-        while not any((workdir / target).exists() for target in TARGETS):
+        while not simulating_a_later_case(workdir):
             if process.poll() is not None or time.monotonic() > deadline:
-                raise AssertionError(f"snakemake ended (status {process.returncode}) or hung before writing a "
-                                     f"result; see {log.name}")
+                raise AssertionError(f"snakemake ended (status {process.returncode}) or hung before a job "
+                                     f"simulated its second case; see {log.name}")
             time.sleep(0.02)
         present = [target for target in TARGETS if (workdir / target).exists()]
         os.killpg(process.pid, signal_number)

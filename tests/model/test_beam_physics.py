@@ -60,5 +60,5 @@ def test_rk4_global_error_falls_sixteenfold_when_step_halves(make_case):
         runs[dt] = simulate(case, initial_positions=first_mode_shape()).positions
     reference = runs[2.5e-8]
     errors = [np.max(np.abs(runs[dt] - reference)) for dt in (4e-7, 2e-7, 1e-7)]
-    for coarse, fine in zip(errors, errors[1:]):
+    for coarse, fine in zip(errors, errors[1:], strict=True):
         assert coarse / fine == pytest.approx(16, rel=0.2)

@@ -83,7 +83,7 @@ def test_summary_has_the_numbers_of_thesis_repro_diff(small, page, capsys):
     cells = [re.findall(r"<td[^>]*>(.*?)</td>", row) for row in rows]
     expected = [row for row in summary if row["block"] == "all"]
     assert len(cells) == len(expected) == 9
-    for found, row in zip(cells, expected):
+    for found, row in zip(cells, expected, strict=True):
         assert found[0] == str(row["table"])
         assert found[4:6] == [percent(row["as_run_mean"]), percent(row["as_run_max"])]
         assert found[8:10] == [percent(row["as_printed_mean"]), percent(row["as_printed_max"])]
@@ -271,7 +271,7 @@ def test_psplot_test_signal_peaks_at_its_components():
     known = [20, 60, 100, 140, 180]
     found = spectral_peaks(psplot_test_signal(known), low_hz=0, high_hz=200, relative_height=0.2)
     assert len(found) == len(known)
-    assert max(abs(f - k) for f, k in zip(found, known)) < 1.22 / 2
+    assert max(abs(f - k) for f, k in zip(found, known, strict=True)) < 1.22 / 2
 
 
 def test_drift_ratio_and_increases():

@@ -33,7 +33,7 @@ class Synthetic:
         self.peaks: dict[str, list[tuple[int, float, float]]] = defaultdict(list)
         self.hashes: dict[str, str] = {}
         self.cells = [c for c in load_published() if c.table in tables and c.value is not None]
-        for kind, factor in zip(KINDS, (1.0, 1.1)):  # as run first: it wins a shared file
+        for kind, factor in zip(KINDS, (1.0, 1.1), strict=True):  # as run first: it wins a shared file
             for cell in self.cells:
                 resolution = self.resolution(cell, kind)
                 if resolution is None:

@@ -62,7 +62,7 @@ def test_quickbasic_check_signal_peaks_at_its_components():
     assert len(peaks) == len(components_hz)  # no spurious peaks above 1 % of the band max
     freqs = [f for f, _ in peaks]
     assert freqs == sorted(freqs)
-    for (f_peak, amp), f_true in zip(peaks, components_hz):
+    for (f_peak, amp), f_true in zip(peaks, components_hz, strict=True):
         assert abs(f_peak - f_true) <= 0.6, (f_peak, f_true)
         # an off-bin sine of amplitude 10 gives at most 10 N / 2 and, being within df/2 of a
         # bin, at least 10 N / 2 * sinc(1/2) = 10 N / pi (interference moves this a little)

@@ -1,8 +1,9 @@
 """A ``snakemake -j2`` killed mid-run (SIGINT, SIGKILL) and rerun gives the uninterrupted results.
 
 Each test starts the small workflow (tests/helpers/workflow.py) in a temporary directory,
-kills snakemake and its jobs as soon as the first result file exists (the other cases of
-both jobs are still to come), reruns it (``--unlock`` after SIGKILL, then
+kills snakemake and its jobs while a job provably runs with a case still to come (its log
+shows it simulating its second of three cases: helpers.workflow.simulating_a_later_case),
+reruns it (``--unlock`` after SIGKILL, then
 ``--rerun-incomplete``), and checks that every
 NetCDF file opens and holds the same data, bit for bit, as an uninterrupted run; and that
 the tracking store has the killed invocation and a finished run for every file.
@@ -26,6 +27,7 @@ def test_killed_workflow_reruns_to_the_uninterrupted_results(tmp_path, tmp_path_
     wf.small_config(tmp_path)
 
     status, present = wf.run_and_kill(tmp_path, signal_number)
+    assert present, "the signal came before any case file was written"
     assert status != 0
     assert len(present) < len(wf.TARGETS), "the workflow was not interrupted mid-run"
     missing = [t for t in wf.TARGETS if not (tmp_path / t).exists()]

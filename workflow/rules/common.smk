@@ -8,6 +8,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
+from thesis_repro.storage.layout import design_table_paths
 from thesis_repro.storage.layout import record_path
 from thesis_repro.storage.layout import run_file
 from thesis_repro.storage import tracking
@@ -28,6 +29,17 @@ def run_record(fidelity, design, rpm):
     """results/runs/{fidelity}/{design}/{rpm}.json: the run record of a case, which the rules
     track (the case file {rpm}.nc is written beside it, except for a diverged case)."""
     return str(record_path(f"{RESULTS}/{run_file(fidelity, design, rpm)}"))
+
+
+def table_outputs(fidelity):
+    """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
+    return [str(p) for design in SETTINGS["designs"]
+            for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
+
+
+def ablation_records(switch, paths):
+    """The run records ({rpm}.json) of ablation case files (relative to the switch's directory)."""
+    return [str(record_path(f"{RESULTS}/ablation/{switch}/{path}")) for path in paths]
 
 
 ALL_RUNS = [run_record(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTINGS["designs"]

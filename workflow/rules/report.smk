@@ -32,11 +32,6 @@ ABLATION_CASES = {switch: ablation_case_jobs(SETTINGS, REPORT_SETTINGS, switch, 
                   for switch in ABLATION_SWITCHES}
 
 
-def ablation_records(switch, paths):
-    """The run records ({rpm}.json) of ablation case files (relative to the switch's directory)."""
-    return [str(record_path(f"{RESULTS}/ablation/{switch}/{path}")) for path in paths]
-
-
 for switch, jobs in ABLATION_CASES.items():
     for job_index, job_paths in enumerate(jobs):
 
@@ -48,7 +43,6 @@ for switch, jobs in ABLATION_CASES.items():
             params:
                 switch=switch,
                 paths=list(job_paths),
-                results=RESULTS,
             log:
                 f"{RESULTS}/logs/ablation/{switch}/cases{job_index}.log",
             script:
@@ -62,8 +56,6 @@ rule ablation:
         REPORT_SETTINGS_FILE,
     output:
         f"{RESULTS}/ablation/{{switch}}/diff.json",
-    params:
-        results=RESULTS,
     log:
         f"{RESULTS}/logs/ablation/{{switch}}.log",
     script:
@@ -103,7 +95,6 @@ rule beyond_agreement:
     output:
         f"{RESULTS}/beyond/agreement.nc",
     params:
-        results=RESULTS,
         designs=SETTINGS["designs"],
     log:
         f"{RESULTS}/logs/beyond/agreement.log",
@@ -145,7 +136,6 @@ rule report:
     output:
         REPORT_OUTPUT,
     params:
-        results=RESULTS,
         designs=SETTINGS["designs"],
     log:
         f"{RESULTS}/logs/report.log",

@@ -3,19 +3,12 @@
 # published tables (thesis_repro.reproduction.diff): results/diff.md and results/diff.json.
 # One job per fidelity computes the statistics of all its cases.
 from thesis_repro.reproduction.published import default_directory as published_directory
-from thesis_repro.storage.layout import design_table_paths
 
 TABLE_FILES = {
     fidelity: {design: [run_file(fidelity, design, rpm) for rpm in SETTINGS["speeds_rpm"]]
                + RUN_PLAN.variant_files(fidelity, design) for design in SETTINGS["designs"]}
     for fidelity in SETTINGS["fidelities"]
 }
-
-
-def table_outputs(fidelity):
-    """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
-    return [str(p) for design in SETTINGS["designs"]
-            for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
 
 
 ALL_TABLES = [path for fidelity in SETTINGS["fidelities"] for path in table_outputs(fidelity)]
@@ -29,7 +22,6 @@ rule design_tables:
     output:
         table_outputs("{fidelity}"),
     params:
-        results=RESULTS,
         files=lambda wildcards: TABLE_FILES[wildcards.fidelity],
     log:
         f"{RESULTS}/logs/tables/{{fidelity}}.log",
@@ -45,8 +37,6 @@ rule diff:
     output:
         markdown=DIFF_OUTPUTS[0],
         json=DIFF_OUTPUTS[1],
-    params:
-        results=RESULTS,
     log:
         f"{RESULTS}/logs/diff.log",
     script:

@@ -1,5 +1,5 @@
 """Snakemake wrapper: the diff against the published tables (thesis_repro.jobs.diff_job)."""
-from thesis_repro.jobs import diff_job
+from thesis_repro.jobs import diff_job, results_dir
 
-diff_job(snakemake.config, snakemake.params.results, snakemake.output.markdown, snakemake.output.json,
+diff_job(snakemake.config, results_dir(snakemake.config), snakemake.output.markdown, snakemake.output.json,
          snakemake.log[0])

@@ -58,7 +58,7 @@ def _text(value) -> str:
 def _short_names(keys: list[str]) -> dict[str, str]:
     """Column names: the last part of a dotted key where it is unique, else the full key."""
     last = [key.rsplit(".", 1)[-1] for key in keys]
-    return {key: (name if last.count(name) == 1 else key) for key, name in zip(keys, last)}
+    return {key: (name if last.count(name) == 1 else key) for key, name in zip(keys, last, strict=True)}
 
 
 def _table_columns(runs: list[dict], all_parameters: bool) -> list[str]:
@@ -71,7 +71,7 @@ def _table_columns(runs: list[dict], all_parameters: bool) -> list[str]:
     if all_parameters:
         return varying
     by_fidelity: dict[str, list[dict]] = {}
-    for run, flat in zip(runs, flats):
+    for run, flat in zip(runs, flats, strict=True):
         by_fidelity.setdefault(run["fidelity"], []).append(flat)
     return [k for k in varying
             if any(len({_json(flat.get(k)) for flat in group}) > 1 for group in by_fidelity.values())]
@@ -87,7 +87,8 @@ def _render(header: list[str], rows: list[list[str]], right: set[int]) -> str:
     widths = [max([len(h)] + [len(row[i]) for row in rows]) for i, h in enumerate(header)]
 
     def line(cells):
-        return "  ".join(c.rjust(w) if i in right else c.ljust(w) for i, (c, w) in enumerate(zip(cells, widths)))
+        pairs = enumerate(zip(cells, widths, strict=True))
+        return "  ".join(c.rjust(w) if i in right else c.ljust(w) for i, (c, w) in pairs)
 
     return "\n".join([line(header), "  ".join("-" * w for w in widths), *(line(row).rstrip() for row in rows)])
 
@@ -128,7 +129,7 @@ def runs_csv(runs: list[dict]) -> str:
     buffer = _io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow([*_CSV_FIELDS, *(f"metric.{m}" for m in metrics), *(f"param.{k}" for k in keys)])
-    for run, flat in zip(runs, flats):
+    for run, flat in zip(runs, flats, strict=True):
         writer.writerow([_csv_value(run.get(f)) for f in _CSV_FIELDS] + [_csv_value(run["metrics"].get(m))
                                                                           for m in metrics]
                         + [_csv_value(flat.get(k)) for k in keys])

@@ -111,7 +111,7 @@ def _check_params(params: ForceParameters) -> ForceParameters:
 @lru_cache(maxsize=4)
 def _cached_series(params: ForceParameters, n_samples: int) -> np.ndarray:
     samples = _sample_force(params, n_samples)
-    for angle, node in zip(_breakpoints(params), _breakpoint_nodes(params, n_samples)):
+    for angle, node in zip(_breakpoints(params), _breakpoint_nodes(params, n_samples), strict=True):
         # mean of the one-sided limits (b8 = 4π is node 0: the force wraps past it)
         left = connecting_rod_force(np.nextafter(angle, -np.inf), params)
         right = connecting_rod_force(np.nextafter(angle, np.inf), params)

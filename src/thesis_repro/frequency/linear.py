@@ -206,7 +206,7 @@ def _add_internal_dampers(damping: np.ndarray, chain: np.ndarray, n: int) -> Non
 
 def _add_couplings(stiffness: np.ndarray, damping: np.ndarray, couplings: np.ndarray, coef: np.ndarray) -> None:
     """The absorber's coupling elements, in the kernel's kinds (sin θ ≈ θ)."""
-    for row, c in zip(couplings, coef):
+    for row, c in zip(couplings, coef, strict=True):
         kind, a, b = int(row[0]), int(row[1]), int(row[2])
         if kind == COUPLING_VISCOUS:           # −c(ω_a − ω_b) on a, + on b
             _add_pair(damping, a, b, c[0], c[0])
@@ -222,7 +222,8 @@ def _add_couplings(stiffness: np.ndarray, damping: np.ndarray, couplings: np.nda
             damping[a, b] -= c[0]
             damping[a, int(row[3])] += c[0]
         else:
-            raise ValueError(f"couplings: kind {kind} (DOFs {a}, {b}) has no linearisation in thesis_repro.frequency.linear")
+            raise ValueError(f"couplings: kind {kind} (DOFs {a}, {b}) has no linearisation "
+                f"in thesis_repro.frequency.linear")
 
 
 def _add_pair(matrix: np.ndarray, a: int, b: int, on_a: float, on_b: float) -> None:

@@ -116,14 +116,14 @@ def tune(config: dict, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_
 
     def to_value(u):
         values = {}
-        for name, log, x in zip(names, logarithmic, np.clip(u, 0.0, 1.0)):
+        for name, log, x in zip(names, logarithmic, np.clip(u, 0.0, 1.0), strict=True):
             low, high = bounds[name]
             values[name] = low * (high / low) ** x if log else low + (high - low) * x
         return values
 
     def to_unit(values):
         unit = []
-        for name, log in zip(names, logarithmic):
+        for name, log in zip(names, logarithmic, strict=True):
             low, high = bounds[name]
             v = min(max(float(values[name]), low), high)
             unit.append(math.log(v / low) / math.log(high / low) if log else (v - low) / (high - low))
@@ -156,7 +156,7 @@ def tune(config: dict, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_
                                     options={"maxfev": max_evaluations, "xtol": 1e-4, "ftol": 1e-6})
     # the best design evaluated (Powell stopped by maxfev returns its current point, not its best)
     key, value = min(evaluated.items(), key=lambda item: item[1])
-    return TuningResult(design=design, parameters=dict(zip(names, key)), objective=float(value),
+    return TuningResult(design=design, parameters=dict(zip(names, key, strict=True)), objective=float(value),
                         start_objective=float(start), rpms=rpms, evaluations=len(evaluated),
                         message=str(found.message))
 

@@ -77,7 +77,7 @@ class ChainModel:
         """Working precision of every array."""
         return self.mass.dtype
 
-    def with_updates(self, **arrays) -> "ChainModel":
+    def with_updates(self, **arrays) -> ChainModel:
         """A copy with some arrays replaced (used by absorber types)."""
         return replace(self, **arrays)
 

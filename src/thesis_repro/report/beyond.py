@@ -56,11 +56,12 @@ class Beyond:
             return Section("beyond-modes", "Natural frequencies and mode shapes", [_missing(path)])
         rows = [[self._title(str(d)), *(Cell(f"{f:.1f}", f"ζ = {z:.3g}") if np.isfinite(f) else ""
                                         for f, z in zip(data["frequency_hz"].sel(design=d).values,
-                                                        data["damping_ratio"].sel(design=d).values))]
+                                                        data["damping_ratio"].sel(design=d).values, strict=True))]
                 for d in data["design"].values]
         table = Table("beyond-modes-table", f"Lowest damped modes at {data.attrs['rpm']:g} rev/min (corrected machine)",
                       ["design", *(f"mode {m} (Hz)" for m in data["mode"].values)], rows,
-                      notes=["thesis_repro.frequency.modal on the linear model of thesis_repro.frequency.linear (the RK4 kernel's own "
+                      notes=["thesis_repro.frequency.modal on the linear model of thesis_repro.frequency.linear "
+                             "(the RK4 kernel's own "
                              "arrays): damped frequency, damping ratio ζ below."])
         first = str(data["design"].values[0])
         shapes = {f"mode {m}: {data['frequency_hz'].sel(design=first, mode=m).item():.0f} Hz":
@@ -91,7 +92,8 @@ class Beyond:
                                 f"resonance; crosses and dashed lines: the literature values of Chapter One.")
         rows = [[self._title(str(d)), f"{o:g}", f"{m}", f"{r:.0f}", f"{f:.1f}", f"{z:.3g}"] for d, o, m, r, f, z in zip(
             data["critical_design"].values, data["critical_order"].values, data["critical_mode"].values,
-            data["critical_rpm"].values, data["critical_frequency_hz"].values, data["critical_damping_ratio"].values)]
+            data["critical_rpm"].values, data["critical_frequency_hz"].values, data["critical_damping_ratio"].values,
+            strict=True)]
         designs = [str(d) for d in data["design"].values]
         without = [self._title(d) for d in designs if d not in set(map(str, data["critical_design"].values))]
         critical = Table("beyond-critical-speeds", "Critical speeds (order line = natural frequency)",
@@ -213,7 +215,7 @@ class Beyond:
                 if span not in groups:
                     groups.append(span)
                 parameters = ", ".join(f"{p} = {v:.4g} {u}" for p, v, u in zip(
-                    data["parameter"].values, entry["best"].values, data["unit"].values))
+                    data["parameter"].values, entry["best"].values, data["unit"].values, strict=True))
                 check = entry["check_steady"].item() / entry["check_rk4"].item() - 1
                 gain = entry["objective"].item() / entry["baseline_objective"].item() - 1
                 rows.append([self._title(design), span, Cell(parameters, css="text"),
@@ -233,7 +235,8 @@ class Beyond:
                 if data is not None:
                     shapes = "; ".join(
                         f"{data['range_low'].values[i]:g}–{data['range_high'].values[i]:g}: " + ", ".join(
-                            f"{p} {v:.3g}" for p, v in zip(data["parameter"].values, data["best"].values[i]))
+                            f"{p} {v:.3g}"
+                            for p, v in zip(data["parameter"].values, data["best"].values[i], strict=True))
                         for i in range(data.sizes["range"]))
                     sentences.append(f"best {self._title(design)} by range: {shapes}")
         blocks = [Table("beyond-tuning-table", "Tuned absorbers inside the thesis's envelope",

@@ -195,7 +195,7 @@ class ChapterFour:
         panels, cases = {}, []
         for rpm in FIGURE_28_RPM:
             panel = {}
-            for heading, runs in blocks.items():
+            for runs in blocks.values():
                 case = self.results.published_run(runs[19], rpm)
                 if not case.ok:
                     cases.append(case)

@@ -91,7 +91,8 @@ def table_two(model: dict) -> Table:
         f"{shaft['weight_density']:g} × {shaft['element_length']:g} × {shaft['outer_diameter']:g}² = "
         f"{shaft['weight_density'] * shaft['element_length'] * shaft['outer_diameter'] ** 2:.4f} lb (a square "
         f"section of side OD; Chapter Two: \"a 2.25 inch diameter by 1.025 inch solid shaft weighing 1.45 lbs\").",
-        f"listing: thesis_repro.model.crankshaft.build_crankshaft (float64, π = 3.14159), what the programs ran with: segment "
+        f"listing: thesis_repro.model.crankshaft.build_crankshaft (float64, π = 3.14159), what the programs ran with: "
+            f"segment "
         f"L·π·OD²/4·ρ and the listing's crank webs (Mass(5) = 0.0045781, Mass(9) = 0.00735787). Weight = mass × "
         f"{shaft['gravity']:g} in/s²; the masses exclude the piston addition, the weights include it.",
         f"Total weight: {computed.total_weight_text:.4f} lb by the text's arithmetic, "

@@ -10,8 +10,8 @@ numbers; nothing here is written from memory. Statistics are the thesis's band s
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

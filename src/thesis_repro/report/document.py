@@ -81,4 +81,4 @@ class Section:
     anchor: str
     title: str
     blocks: list = field(default_factory=list)
-    subsections: list["Section"] = field(default_factory=list)
+    subsections: list[Section] = field(default_factory=list)

@@ -95,7 +95,8 @@ class Findings:
         notes.insert(0, f"Each switch is turned alone, in the as-run configuration of the listed blocks, at "
                         f"{speeds} rev/min ({self.settings.source}); errors are relative, over the printed cells "
                         f"of those blocks at those speeds that a run reproduces (flagged cells excluded), computed "
-                        f"by thesis_repro.reproduction.diff. “× k”: mean error with the switch off over the mean error as run.")
+                        f"by thesis_repro.reproduction.diff. “× k”: mean error with "
+                            f"the switch off over the mean error as run.")
         if len(ablated) < len(self.settings.ablation_switches):
             notes.append("[*] not run: the workflow does not run every design of the group's blocks, or none of "
                          "the ablation speeds.")
@@ -120,7 +121,8 @@ class Findings:
         return Table("findings-windows", "Per-table run windows: what reproduces each printed block",
                      ["table", "block", "run", "as run (design and --set overrides by speed)", "mean", "max",
                       "as printed (the listing)", "mean", "max"], rows,
-                     notes=[f"From {self.plan.source} (resolved by thesis_repro.reproduction.run_plan); errors from the diff summary, "
+                     notes=[f"From {self.plan.source} (resolved by thesis_repro.reproduction.run_plan); errors from "
+                         f"the diff summary, "
                             f"as in thesis-repro diff."])
 
     # -- flagged cells -------------------------------------------------------------------------
@@ -214,7 +216,7 @@ class Findings:
             return [text(f"Elastomer divergence evidence: {NOT_COMPUTED}.")]
         evidence = json.loads(path.read_text())
         printed_rows, stability_rows = [], []
-        for design, entry in evidence["designs"].items():
+        for entry in evidence["designs"].values():
             for run in entry["printed"]:
                 printed_rows.append([entry["title"], f"{run['rpm']:g}",
                                      Cell(f"diverged at step {run['step']} (t = {run['time_s']:.1e} s)", css="fail")
@@ -229,7 +231,8 @@ class Findings:
                                                                          else "stable")])
         workflow = self._workflow_divergence()
         return [Table("findings-divergence", "The printed elastomer program", ["design", "rpm", "RK4 run"],
-                      printed_rows, notes=[f"thesis_repro.solver.simulate at dt = 1 µs, thesis fidelity; amplitude limit "
+                      printed_rows, notes=[f"thesis_repro.solver.simulate at dt = 1 µs, thesis fidelity; "
+                          f"amplitude limit "
                                            f"as configured. {workflow}"]),
                 Table("findings-stability", "Why: RK4 stability of the elastomer machine (linearised)",
                       ["design", "machine", "max |λ|·dt", "max Re λ·dt", "max |R(λ·dt)|", "verdict"],

@@ -74,5 +74,5 @@ def collect(config: dict, results_dir: Path, files: list[str]) -> Provenance:
     code = code_version()
     return Provenance(git_commit=code["git_commit"], git_dirty=bool(code["git_dirty"]),
                       config_hash=workflow_config_hash(config),
-                      created=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+                      created=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
                       versions=package_versions(), store=str(store.path), runs=runs)

@@ -24,7 +24,8 @@ same way. Every cell also agrees when it is within half a unit of its last print
 printed number carries no more than its digits: it matters for small numbers such as the
 increases of Tables 6 and 10, printed to 1e-6). A peak increase is the difference of two
 peaks, so its tolerance is relative to the size of the two peaks, tolerance × (|peak| +
-|baseline peak|), not to their small difference. The exit code of the command is :data:`EXIT_OUTSIDE` if an as-run cell fails that
+|baseline peak|), not to their small difference. The exit code of the command is
+:data:`EXIT_OUTSIDE` if an as-run cell fails that
 is not ``typo`` or ``inconsistent``, else :data:`EXIT_NOT_COMPUTED` if an as-run cell that
 should have been computed was not, else 0; the as-printed errors never change it.
 """
@@ -387,7 +388,8 @@ def _escape(text: str) -> str:
 
 
 def _cell_record(d: CellDiff) -> dict:
-    return {"cell": asdict(d.cell), "run": d.run, "flag": d.flag, "as_run": asdict(d.as_run), "as_printed": asdict(d.as_printed)}
+    return {"cell": asdict(d.cell), "run": d.run, "flag": d.flag, "as_run": asdict(d.as_run),
+            "as_printed": asdict(d.as_printed)}
 
 
 def _flat_record_fields():

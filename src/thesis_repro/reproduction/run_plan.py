@@ -326,7 +326,7 @@ def _parse_tables(value, where: str, runs: dict) -> dict[int, TablePlan]:
             if sorted(runs_of_block) != sorted(THESIS_POINTS):
                 raise ConfigError(f"{here}.blocks.{heading}: a run name, or a mapping of every mass point "
                                   f"({', '.join(map(str, THESIS_POINTS))}) to a run name")
-            for point, run in runs_of_block.items():
+            for run in runs_of_block.values():
                 if run not in runs:
                     raise ConfigError(f"{here}.blocks.{heading}: run {run!r} is not defined under 'runs'; "
                                       f"allowed: {', '.join(runs)}")

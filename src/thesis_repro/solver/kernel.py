@@ -226,8 +226,8 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
                 accels[stage, d] = load[d] / dof_inertia[d]
         # Z = Z + D1*(YD(1) + YD(4) + 2*(YD(3) + YD(2)))/6   (loop 165)
         for i in range(n_dof):
-            zq[i] = zq[i] + settings.dt * (rates[0, i] + rates[3, i] + settings.two * (rates[2, i] + rates[1, i])) / settings.six
-            zu[i] = zu[i] + settings.dt * (accels[0, i] + accels[3, i] + settings.two * (accels[2, i] + accels[1, i])) / settings.six
+            zq[i] = zq[i] + settings.dt * (rates[0, i] + rates[3, i] + settings.two * (rates[2, i] + rates[1, i])) / settings.six  # noqa: E501 (loop 165 as one statement)
+            zu[i] = zu[i] + settings.dt * (accels[0, i] + accels[3, i] + settings.two * (accels[2, i] + accels[1, i])) / settings.six  # noqa: E501 (loop 165 as one statement)
         step += 1
         sum_squares = zero  # Inf and NaN propagate into the sum
         for d in range(n_dof):

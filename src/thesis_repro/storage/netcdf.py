@@ -41,8 +41,8 @@ def cf_attributes(history: str, source: str) -> dict:
     """The CF-1.8 global attributes of every NetCDF file of thesis-repro: ``Conventions``,
     ``history`` (UTC time stamp, what wrote the file, the package version) and ``source``."""
     created = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    return {"Conventions": "CF-1.8", "history": f"{created} {history} (thesis-repro {package_versions()['thesis-repro']})",
-            "source": source}
+    version = package_versions()["thesis-repro"]
+    return {"Conventions": "CF-1.8", "history": f"{created} {history} (thesis-repro {version})", "source": source}
 
 
 def _attr(value):
@@ -110,7 +110,7 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
         "us_per_step": result.us_per_step,
         "config_hash": config_hash(case),
         "config_json": json.dumps(case, sort_keys=True),
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
     }
     attrs.update({f"switch_{k}": _attr(v) for k, v in case["switches"].items()})
     attrs.update({f"solver_{k}": _attr(v) for k, v in case["solver"].items()})

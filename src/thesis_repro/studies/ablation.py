@@ -119,7 +119,8 @@ def ablation_plan(config: dict, settings: ReportSettings, switch: str,
     return restricted, build_plan(restricted, source, document), document
 
 
-def ablation_case_jobs(config: dict, settings: ReportSettings, switch: str, cases_per_job: int) -> list[tuple[str, ...]]:
+def ablation_case_jobs(config: dict, settings: ReportSettings, switch: str,
+                       cases_per_job: int) -> list[tuple[str, ...]]:
     """The case files of ``switch``'s ablation (relative to its directory) in jobs of at most
     ``cases_per_job`` cases of one design and variant."""
     _, plan, _ = ablation_plan(config, settings, switch)

@@ -99,9 +99,11 @@ LISTING_WEB_INERTIA = {"points": (9, 11), "a": 2.25, "b": 0.75, "d": 0.5}
 def check_geometry(design: dict) -> str | None:
     """A message for an impossible elastomer damper (in), else ``None``."""
     if design["IDIR"] >= design["ODIR"]:
-        return f"field 'IDIR': ring inner diameter {design['IDIR']!r} in must be smaller than ODIR = {design['ODIR']!r} in"
+        return (f"field 'IDIR': ring inner diameter {design['IDIR']!r} in must be smaller "
+                f"than ODIR = {design['ODIR']!r} in")
     if design["ODIR"] > design["ODD"]:
-        return f"field 'ODIR': ring outer diameter {design['ODIR']!r} in exceeds the disk diameter ODD = {design['ODD']!r} in"
+        return (f"field 'ODIR': ring outer diameter {design['ODIR']!r} in exceeds the disk "
+                f"diameter ODD = {design['ODD']!r} in")
     return None
 
 

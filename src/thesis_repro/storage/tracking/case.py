@@ -34,7 +34,7 @@ class CaseRun:
         self._done = False
         self._start = 0.0
 
-    def __enter__(self) -> "CaseRun":
+    def __enter__(self) -> CaseRun:
         self._start = time.perf_counter()
         if self.store is not None:
             self.run_id = self.store.start_run(self.case, self.output)

@@ -103,7 +103,7 @@ CREATE TABLE IF NOT EXISTS metrics (
 
 def _now() -> str:
     """Current UTC time, ISO 8601 with milliseconds."""
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="milliseconds")
 
 
 def _json(value) -> str:
@@ -307,7 +307,8 @@ class Store:
     def _insert_metrics(connection, run_id, metrics, settings, unit=METRIC_UNIT) -> None:
         stamp = _now()
         connection.executemany(
-            "INSERT OR REPLACE INTO metrics (run_id, name, value, unit, settings, recorded_at) VALUES (?, ?, ?, ?, ?, ?)",
+            "INSERT OR REPLACE INTO metrics (run_id, name, value, unit, settings, recorded_at) "
+            "VALUES (?, ?, ?, ?, ?, ?)",
             [(run_id, name, float(value), unit, _json(settings) if settings else None, stamp)
              for name, value in metrics.items()])
 
@@ -395,7 +396,7 @@ class Store:
                                          (invocation_id,)).fetchone()
             if started is None:
                 raise TrackingError(f"{self.path}: no invocation {invocation_id}")
-            wall = (_dt.datetime.now(_dt.timezone.utc) - _dt.datetime.fromisoformat(started[0])).total_seconds()
+            wall = (_dt.datetime.now(_dt.UTC) - _dt.datetime.fromisoformat(started[0])).total_seconds()
             connection.execute("UPDATE invocations SET ended_at = ?, wall_time_s = ?, status = ?, error = ?, "
                                "log_path = COALESCE(?, log_path) WHERE id = ?",
                                (_now(), wall, status, error, _log_text(log_path), invocation_id))
