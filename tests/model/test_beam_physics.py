@@ -7,6 +7,7 @@ springs, with no crank webs, pistons or firing.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -60,5 +61,5 @@ def test_rk4_global_error_falls_sixteenfold_when_step_halves(make_case):
         runs[dt] = simulate(case, initial_positions=first_mode_shape()).positions
     reference = runs[2.5e-8]
     errors = [np.max(np.abs(runs[dt] - reference)) for dt in (4e-7, 2e-7, 1e-7)]
-    for coarse, fine in zip(errors, errors[1:], strict=True):
+    for coarse, fine in itertools.pairwise(errors):
         assert coarse / fine == pytest.approx(16, rel=0.2)

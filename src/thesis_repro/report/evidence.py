@@ -29,7 +29,7 @@ class Change:
 
 def largest_change(cases: list[Case], references: list[Case]) -> Change:
     """max |statistic(case) / statistic(reference) − 1| over speed-matched ``ok`` pairs."""
-    pairs = [(a, b) for a, b in zip(cases, references, strict=True) if a.ok and b.ok]
+    pairs = [(a, b) for a, b in zip(cases, references, strict=False) if a.ok and b.ok]
     if not pairs:
         return Change(None, None, ())
     changes = [(abs(a.statistics[k] / b.statistics[k] - 1), (a.rpm, k)) for a, b in pairs for k in STATISTIC_FIELDS]

@@ -107,7 +107,7 @@ def peaks_plot(panels: dict, *, published: dict | None = None, ylabel="FFT ampli
     (same labels) is drawn as open circles in the series' colour."""
     figure, axes_list = plt.subplots(len(panels), 1, figsize=(6.4, 2.6 * len(panels)), squeeze=False)
     width = 2.0
-    for axes, (title, peaks) in zip(axes_list[:, 0], panels.items(), strict=True):
+    for axes, (title, peaks) in zip(axes_list[:, 0], panels.items(), strict=False):
         printed = (published or {}).get(title) or {}
         labels = list(dict.fromkeys([*peaks, *printed]))
         for index, label in enumerate(labels):
@@ -186,7 +186,7 @@ def statistic_panels(panels: dict, *, secondary: dict | None = None) -> str:
     figure, axes_list = plt.subplots(2, 2, figsize=(8.0, 5.6), sharex=True)
     labels = list(dict.fromkeys(label for series in panels.values() for label in series))
     colour_of = {label: COLOURS[i % len(COLOURS)] for i, label in enumerate(labels)}
-    for axes, (ylabel, series) in zip(axes_list.flat, panels.items(), strict=True):
+    for axes, (ylabel, series) in zip(axes_list.flat, panels.items(), strict=False):
         other = None
         if secondary is not None:
             other = {**secondary.get(ylabel, {}), "__label__": secondary["__label__"]}
@@ -277,7 +277,7 @@ def campbell_plot(panels: dict, orders, rpm_order, *, marks: list | None = None,
     figure, axes_list = plt.subplots(rows, columns, figsize=(3.0 * columns + 0.6, 2.6 * rows + 0.6),
                                      squeeze=False, sharex=True, sharey=True)
     rpm_order = np.asarray(rpm_order, dtype=float)
-    for axes, (title, (rpm, frequency)) in zip(axes_list.flat, panels.items(), strict=True):
+    for axes, (title, (rpm, frequency)) in zip(axes_list.flat, panels.items(), strict=False):
         for order in orders:
             axes.plot(rpm_order, order * rpm_order / 60.0, color="grey", linewidth=0.5,
                       linestyle="-" if float(order).is_integer() else ":")
@@ -319,7 +319,7 @@ def order_maps(panels: dict, orders) -> str:
     top = max(float(np.max(a)) for a in finite if a.size) if any(a.size for a in finite) else 1.0
     norm = matplotlib.colors.LogNorm(vmin=top * 1e-4, vmax=top)
     image = None
-    for axes, (title, (rpm, amplitude)) in zip(axes_list.flat, panels.items(), strict=True):
+    for axes, (title, (rpm, amplitude)) in zip(axes_list.flat, panels.items(), strict=False):
         image = axes.pcolormesh(rpm, orders, np.clip(np.asarray(amplitude).T, top * 1e-4, None), norm=norm,
                                 shading="nearest", rasterized=True, cmap="viridis")
         axes.set_title(title, fontsize=8)
@@ -351,7 +351,7 @@ def sweep_plot(curves: dict, points: dict, ylabel: str, *, log: bool = False) ->
     figure, axes = _axes(7.6, 3.6)
     colours = palette(len(curves))
     handles, names = [], []
-    for colour, (label, (rpm, value)) in zip(colours, curves.items(), strict=True):
+    for colour, (label, (rpm, value)) in zip(colours, curves.items(), strict=False):
         line, = axes.plot(rpm, value, linewidth=0.8, color=colour)
         handles.append(line)
         names.append(label)
