@@ -295,3 +295,31 @@ def test_config_hash_ignores_the_sources(tmp_path):
     moved = {**config, "sources": {"model": "/elsewhere/model.yaml"}}
     assert workflow_config_hash(config) == workflow_config_hash(moved)
     assert workflow_config_hash(config) != workflow_config_hash({**config, "speeds_rpm": [4000]})
+
+
+def test_ids_are_unique_in_the_page(page):
+    """The inline SVGs carry per-figure id prefixes (figures.to_svg): no id repeats."""
+    ids = re.findall(r'\bid="([^"]+)"', page)
+    assert page.count("<svg") >= 40 and len(ids) > 1000  # the check has something to check
+    repeated = sorted({i for i in ids if ids.count(i) > 1}) if len(set(ids)) != len(ids) else []
+    assert repeated == []
+
+
+def test_no_absolute_path_of_the_machine_in_the_report_or_the_diff(small, page):
+    """Paths are shown relative to the project (config/…) or the results directory."""
+    import sys
+    from pathlib import Path
+
+    from helpers import REPO_ROOT
+    from thesis_repro.config.loader import DEFAULTS_DIR
+    from thesis_repro.storage.layout import display_path
+
+    roots = {str(small.root), str(REPO_ROOT), str(REPO_ROOT.resolve()), str(DEFAULTS_DIR), str(Path.cwd()),
+             sys.prefix, "/tmp/"}
+    for name, text in (("report", page), ("diff.md", (small.results / "diff.md").read_text())):
+        found = sorted(root for root in roots if root in text)
+        assert found == [], f"{name} shows absolute paths: {found}"
+    assert "config/published/runs.yaml" in page  # the run configurations file, as the project names it
+    # negative control: display_path does turn the machine's paths into project-relative ones
+    assert display_path(DEFAULTS_DIR / "published" / "runs.yaml") == "config/published/runs.yaml"
+    assert display_path(small.results / "runs" / "a.nc", small.results) == "runs/a.nc"

@@ -2,8 +2,9 @@
 
 Chromium (Debian's ``chromium``) is installed by ``.ci/run``; without it the test is skipped
 with the reason. The page must open from ``file://`` with no server, every thesis table and
-figure anchor must be in the rendered DOM, no image may fail to load (the page's own load
-handler counts them into ``data-broken-images``), and a screenshot is saved.
+figure anchor must be in the rendered DOM, no id may repeat, every in-page link and SVG
+reference (``href="#…"``, ``url(#…)``) must have its target, no image may fail to load (the
+page's own load handler counts them into ``data-broken-images``), and a screenshot is saved.
 """
 
 from __future__ import annotations
@@ -44,12 +45,17 @@ def test_report_renders_offline_with_every_anchor(small, tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     dom = done.stdout
     assert "<title>Pope (1997) regenerated" in dom
-    ids = set(re.findall(r'\bid="([^"]+)"', dom))
+    all_ids = re.findall(r'\bid="([^"]+)"', dom)
+    ids = set(all_ids)
+    assert len(all_ids) > 1000 and len(ids) == len(all_ids), \
+        f"ids repeat: {sorted(i for i in ids if all_ids.count(i) > 1)[:20]}"
     missing = [f"table-{n}" for n in TABLES if f"table-{n}" not in ids]
     missing += [f"figure-{n}" for n in FIGURES if f"figure-{n}" not in ids]
     assert not missing, f"anchors missing from the rendered page: {missing}"
-    for anchor in re.findall(r'href="#([^"]+)"', dom):
-        assert anchor in ids, f"contents link to #{anchor} has no target"
+    for anchor in re.findall(r'href="#([^"]+)"', dom):  # contents links and SVG xlink:href
+        assert anchor in ids, f"link to #{anchor} has no target"
+    for anchor in re.findall(r'url\(#([^)]+)\)', dom):  # SVG clip paths and markers
+        assert anchor in ids, f"url(#{anchor}) has no target"
     match = re.search(r'<body[^>]*data-broken-images="(\d+)"', dom)
     assert match, "the page's load handler did not run (no data-broken-images on <body>)"
     assert match.group(1) == "0"

@@ -28,7 +28,7 @@ from thesis_repro.reproduction.diff import Diff, percent, read_diff
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
-from thesis_repro.storage.layout import DIFF_JSON
+from thesis_repro.storage.layout import DIFF_JSON, display_path
 from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
 
 #: Default output of the command line, relative to the repository.
@@ -71,7 +71,7 @@ def summary_section(diff: Diff) -> Section:
         verdict = "Every computed as-run cell is within the tolerance."
     return Section("section-summary", "The diff: computed against published", [
         text("<strong>{}</strong> The same numbers as <code>thesis-repro diff</code> ({} fidelity, runs file {}).",
-             verdict, diff.fidelity, diff.runs_file), tables, blocks])
+             verdict, diff.fidelity, display_path(diff.runs_file)), tables, blocks])
 
 
 # --------------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import io
 import itertools
+import re
 
 import matplotlib
 
@@ -30,14 +31,23 @@ def restart_ids() -> None:
     _SALT[0] = itertools.count(1)
 
 
+_ID_REFERENCE = re.compile(r'(\bid="|url\(#|href="#)([^")]+)')
+
+
 def to_svg(figure) -> str:
-    """SVG markup of a matplotlib figure (the figure is closed)."""
+    """SVG markup of a matplotlib figure (the figure is closed).
+
+    Every id of the figure, and every reference to one (``url(#…)``, ``href="#…"``), gets the
+    prefix ``svgN-`` (N counts the page's figures): matplotlib names the parts of every figure
+    ``figure_1``, ``patch_1`` …, which would repeat when several figures are inline in one page.
+    """
+    number = next(_SALT[0])
     buffer = io.StringIO()
-    with plt.rc_context({"svg.hashsalt": f"thesis-repro-{next(_SALT[0])}"}):
+    with plt.rc_context({"svg.hashsalt": f"thesis-repro-{number}"}):
         figure.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(figure)
     text = buffer.getvalue()
-    return text[text.index("<svg"):]
+    return _ID_REFERENCE.sub(lambda m: f"{m.group(1)}svg{number}-{m.group(2)}", text[text.index("<svg"):])
 
 
 def _axes(width=6.4, height=3.2):

@@ -20,6 +20,7 @@ from thesis_repro.reproduction.diff import Diff, percent
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import KINDS
 from thesis_repro.spectral import band_bins, frequency_resolution_hz
+from thesis_repro.storage.layout import display_path
 from thesis_repro.storage.tracking import Store, default_db_path
 from thesis_repro.studies.ablation import ablated_switches, ablation_speeds, baseline_diff, override_text, read_ablation
 from thesis_repro.studies.settings import ReportSettings
@@ -93,10 +94,10 @@ class Findings:
                                                     [Cell("not computed", css="missing"), "", ""]), factor])
         speeds = ", ".join(f"{r:g}" for r in ablation_speeds(self.config, self.settings)) or "no speed"
         notes.insert(0, f"Each switch is turned alone, in the as-run configuration of the listed blocks, at "
-                        f"{speeds} rev/min ({self.settings.source}); errors are relative, over the printed cells "
-                        f"of those blocks at those speeds that a run reproduces (flagged cells excluded), computed "
-                        f"by thesis_repro.reproduction.diff. “× k”: mean error with "
-                            f"the switch off over the mean error as run.")
+                        f"{speeds} rev/min ({display_path(self.settings.source)}); errors are relative, over the "
+                        f"printed cells of those blocks at those speeds that a run reproduces (flagged cells "
+                        f"excluded), computed by thesis_repro.reproduction.diff. “× k”: mean error with the "
+                        f"switch off over the mean error as run.")
         if len(ablated) < len(self.settings.ablation_switches):
             notes.append("[*] not run: the workflow does not run every design of the group's blocks, or none of "
                          "the ablation speeds.")
@@ -121,9 +122,8 @@ class Findings:
         return Table("findings-windows", "Per-table run windows: what reproduces each printed block",
                      ["table", "block", "run", "as run (design and --set overrides by speed)", "mean", "max",
                       "as printed (the listing)", "mean", "max"], rows,
-                     notes=[f"From {self.plan.source} (resolved by thesis_repro.reproduction.run_plan); errors from "
-                         f"the diff summary, "
-                            f"as in thesis-repro diff."])
+                     notes=[f"From {display_path(self.plan.source)} (resolved by thesis_repro.reproduction.run_plan); "
+                            f"errors from the diff summary, as in thesis-repro diff."])
 
     # -- flagged cells -------------------------------------------------------------------------
 

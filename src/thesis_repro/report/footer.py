@@ -13,6 +13,7 @@ from pathlib import Path
 
 from thesis_repro.config.case import config_hash
 from thesis_repro.errors import TrackingError
+from thesis_repro.storage.layout import display_path
 from thesis_repro.storage.provenance import code_version, package_versions
 from thesis_repro.storage.tracking import Store, default_db_path, feeding_runs
 
@@ -30,7 +31,7 @@ class Provenance:
     config_hash: str
     created: str
     versions: dict
-    store: str
+    store: str  # the tracking store, relative to the results directory
     runs: dict
 
     @property
@@ -75,4 +76,4 @@ def collect(config: dict, results_dir: Path, files: list[str]) -> Provenance:
     return Provenance(git_commit=code["git_commit"], git_dirty=bool(code["git_dirty"]),
                       config_hash=workflow_config_hash(config),
                       created=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-                      versions=package_versions(), store=str(store.path), runs=runs)
+                      versions=package_versions(), store=display_path(store.path, results_dir), runs=runs)

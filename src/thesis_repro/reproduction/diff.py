@@ -46,6 +46,7 @@ from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import KINDS, RUNS_FILE, STATISTICS_TABLES, RunPlan, build_plan
 from thesis_repro.spectral import frequency_resolution_hz
 from thesis_repro.storage.atomic import write_text_atomic
+from thesis_repro.storage.layout import display_path
 
 __all__ = [
     "DEFAULT_TOLERANCE",
@@ -163,7 +164,7 @@ def _compare(plan: RunPlan, results: ResultSet, cell: PublishedCell, kind: str, 
     table = plan.tables.get(cell.table)
     run = table.run_for(cell.design, cell.point) if table else None
     if run is None:
-        return Comparison("no_run_config", reason=f"{plan.source} names no run for table {cell.table}, "
+        return Comparison("no_run_config", reason=f"{display_path(plan.source)} names no run for table {cell.table}, "
                                                   f"block {cell.design}")
     found = _lookup(results, run, kind, cell)
     if found.status == "unreproducible":
@@ -289,7 +290,8 @@ class Diff:
     def to_markdown(self) -> str:
         """The diff as a Markdown report: summary, exceptions, then every cell per table."""
         out = [f"# Computed vs published tables ({self.fidelity} fidelity)", "",
-               f"Results `{self.results_dir}`; run configurations `{self.runs_file}`; tolerance "
+               f"Results `{display_path(self.results_dir)}`; run configurations "
+               f"`{display_path(self.runs_file, self.results_dir)}`; tolerance "
                f"{percent(self.tolerance)} relative. *As run*: the run that reproduces the table "
                f"(reproduction audit); *as printed*: the Appendix A listing's own configuration. "
                f"Means and maxima leave out flagged cells (suspected typos, copies inconsistent with "
@@ -316,8 +318,8 @@ class Diff:
 
     def _configurations(self) -> list[str]:
         out = ["", "## Run configurations", "", "Design and `--set` overrides by speed (rev/min); "
-               f"from `{self.runs_file}`.", "", "| table | block | run | as run | as printed |",
-               "|---|---|---|---|---|"]
+               f"from `{display_path(self.runs_file, self.results_dir)}`.", "",
+               "| table | block | run | as run | as printed |", "|---|---|---|---|---|"]
         for number, table in sorted(self.plan.tables.items()):
             if number not in {d.cell.table for d in self.cells}:
                 continue

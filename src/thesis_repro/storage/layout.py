@@ -9,11 +9,30 @@ Every module that names a results path takes it from here.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+from thesis_repro.config.loader import DEFAULTS_DIR
 
 #: The diff against the published tables, relative to the results directory (Markdown, JSON).
 DIFF_MARKDOWN = "diff.md"
 DIFF_JSON = "diff.json"
+
+
+def display_path(path: Path | str, results_dir: Path | str | None = None) -> str:
+    """``path`` as the report and the diff show it, never absolute: relative to the results
+    directory (``results_dir``), the shipped configuration (``config/…``, which a checkout shows
+    as a link to the package's defaults) or the working directory; else its file name."""
+    path = Path(path)
+    if not path.is_absolute():
+        return path.as_posix()
+    bases = ([(Path(results_dir).resolve(), Path("."))] if results_dir is not None else []) + \
+        [(DEFAULTS_DIR.resolve(), Path("config")), (Path.cwd().resolve(), Path("."))]
+    resolved = path.resolve()
+    for base, shown in bases:
+        if resolved.is_relative_to(base):
+            return os.path.normpath(shown / resolved.relative_to(base)).replace(os.sep, "/")
+    return path.name
 
 
 def record_path(netcdf_path: Path | str) -> Path:
