@@ -86,12 +86,14 @@ def test_stats_of_a_file_that_is_not_a_case(tmp_path, capsys):
     text = tmp_path / "text.nc"
     text.write_text("not netcdf")
     assert main(["stats", str(text)]) == 2
-    assert "not a readable NetCDF file" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert f"{text}: not a NetCDF file of thesis-repro" in err
+    assert err.count("\n") == 1 and "engine" not in err  # one line, not xarray's backend message
 
 
 def test_stats_of_an_incomplete_window(run_file, tmp_path, capsys):
     with xr.open_dataset(run_file) as dataset:
-        short = dataset.isel(time=slice(0, 1000)).load()
+        short = dataset.isel(sample=slice(0, 1000)).load()
     short.attrs["status"] = "window_incomplete"
     path = tmp_path / "short.nc"
     short.to_netcdf(path)

@@ -20,6 +20,7 @@ from thesis_repro.reproduction.diff import Diff, percent
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import KINDS
 from thesis_repro.spectral import band_bins, frequency_resolution_hz
+from thesis_repro.storage.layout import display_path
 from thesis_repro.storage.tracking import Store, default_db_path
 from thesis_repro.studies.ablation import ablated_switches, ablation_speeds, baseline_diff, override_text, read_ablation
 from thesis_repro.studies.settings import ReportSettings
@@ -93,9 +94,10 @@ class Findings:
                                                     [Cell("not computed", css="missing"), "", ""]), factor])
         speeds = ", ".join(f"{r:g}" for r in ablation_speeds(self.config, self.settings)) or "no speed"
         notes.insert(0, f"Each switch is turned alone, in the as-run configuration of the listed blocks, at "
-                        f"{speeds} rev/min ({self.settings.source}); errors are relative, over the printed cells "
-                        f"of those blocks at those speeds that a run reproduces (flagged cells excluded), computed "
-                        f"by thesis_repro.reproduction.diff. “× k”: mean error with the switch off over the mean error as run.")
+                        f"{speeds} rev/min ({display_path(self.settings.source)}); errors are relative, over the "
+                        f"printed cells of those blocks at those speeds that a run reproduces (flagged cells "
+                        f"excluded), computed by thesis_repro.reproduction.diff. “× k”: mean error with the "
+                        f"switch off over the mean error as run.")
         if len(ablated) < len(self.settings.ablation_switches):
             notes.append("[*] not run: the workflow does not run every design of the group's blocks, or none of "
                          "the ablation speeds.")
@@ -120,8 +122,8 @@ class Findings:
         return Table("findings-windows", "Per-table run windows: what reproduces each printed block",
                      ["table", "block", "run", "as run (design and --set overrides by speed)", "mean", "max",
                       "as printed (the listing)", "mean", "max"], rows,
-                     notes=[f"From {self.plan.source} (resolved by thesis_repro.reproduction.run_plan); errors from the diff summary, "
-                            f"as in thesis-repro diff."])
+                     notes=[f"From {display_path(self.plan.source)} (resolved by thesis_repro.reproduction.run_plan); "
+                            f"errors from the diff summary, as in thesis-repro diff."])
 
     # -- flagged cells -------------------------------------------------------------------------
 
@@ -214,7 +216,7 @@ class Findings:
             return [text(f"Elastomer divergence evidence: {NOT_COMPUTED}.")]
         evidence = json.loads(path.read_text())
         printed_rows, stability_rows = [], []
-        for design, entry in evidence["designs"].items():
+        for entry in evidence["designs"].values():
             for run in entry["printed"]:
                 printed_rows.append([entry["title"], f"{run['rpm']:g}",
                                      Cell(f"diverged at step {run['step']} (t = {run['time_s']:.1e} s)", css="fail")
@@ -229,7 +231,8 @@ class Findings:
                                                                          else "stable")])
         workflow = self._workflow_divergence()
         return [Table("findings-divergence", "The printed elastomer program", ["design", "rpm", "RK4 run"],
-                      printed_rows, notes=[f"thesis_repro.solver.simulate at dt = 1 µs, thesis fidelity; amplitude limit "
+                      printed_rows, notes=[f"thesis_repro.solver.simulate at dt = 1 µs, thesis fidelity; "
+                          f"amplitude limit "
                                            f"as configured. {workflow}"]),
                 Table("findings-stability", "Why: RK4 stability of the elastomer machine (linearised)",
                       ["design", "machine", "max |λ|·dt", "max Re λ·dt", "max |R(λ·dt)|", "verdict"],

@@ -31,7 +31,7 @@ from thesis_repro.errors import StatisticsError
 from thesis_repro.spectral import THESIS_POINTS, band_peaks, file_window_analysis, window_statistics
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import design_table_paths, record_path
-from thesis_repro.storage.netcdf import write_atomic
+from thesis_repro.storage.netcdf import cf_attributes, write_atomic
 from thesis_repro.storage.run_records import read_run_record
 
 __all__ = [
@@ -120,9 +120,10 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
     if not path.is_file():
         raise StatisticsError(f"{path}: no such file")
     try:
-        dataset = xr.open_dataset(path)
-    except (OSError, ValueError) as error:
-        raise StatisticsError(f"{path}: not a readable NetCDF file ({error})") from None
+        dataset = xr.open_dataset(path, engine="netcdf4")
+    except (OSError, ValueError):
+        raise StatisticsError(f"{path}: not a NetCDF file of thesis-repro (a case file written by "
+                              f"'thesis-repro simulate' or the workflow)") from None
     with dataset:
         missing = [key for key in ("design", "rpm", "fidelity", "status", "config_hash") if key not in dataset.attrs]
         if "displacement" not in dataset or missing:
@@ -184,15 +185,22 @@ def write_design_table(cases: list[RunStatistics], directory: Path | str, design
             "variant": (("case",), np.array([c.variant for c in cases], dtype=object)),
             "status": (("case",), np.array([c.status for c in cases], dtype=object)),
             "config_hash": (("case",), np.array([c.config_hash for c in cases], dtype=object)),
-            "t_skip": (("case",), np.array([c.t_skip for c in cases]), {"units": "s"}),
+            "t_skip": (("case",), np.array([c.t_skip for c in cases]),
+                       {"units": "s", "long_name": "skipped listing time T before the output window"}),
             "peak_case": (("peak",), np.array(case_index, dtype=np.int32), {"long_name": "index along case"}),
-            "peak_point": (("peak",), np.array([r["point"] for r in peak_rows], dtype=np.int32)),
+            "peak_point": (("peak",), np.array([r["point"] for r in peak_rows], dtype=np.int32),
+                           {"long_name": "mass point of the peak"}),
             "peak_frequency": (("peak",), np.array([r["frequency_hz"] for r in peak_rows], dtype=np.float64),
-                               {"units": "Hz"}),
-            "peak_amplitude": (("peak",), np.array([r["amplitude"] for r in peak_rows], dtype=np.float64), inch),
+                               {"units": "Hz", "long_name": "frequency of the peak"}),
+            "peak_amplitude": (("peak",), np.array([r["amplitude"] for r in peak_rows], dtype=np.float64),
+                               {**inch, "long_name": "FFT amplitude of the peak"}),
         },
-        coords={"rpm": (("case",), np.array([c.rpm for c in cases]), {"units": "rev/min"})},
+        # UDUNITS has no "rev/min": "revolution/min" is the same unit, spelled as CF accepts it
+        coords={"rpm": (("case",), np.array([c.rpm for c in cases]),
+                        {"units": "revolution/min", "long_name": "engine speed"})},
         attrs={"title": f"thesis-repro: statistics of design {design}", "design": design,
+               **cf_attributes(f"band statistics of design {design} tabulated",
+                               "the thesis-repro case files named by the variable file"),
                "fidelities": ",".join(sorted({c.fidelity for c in cases}))},
     )
     write_text_atomic(_csv_text(ROW_FIELDS, [c.row() for c in cases]), rows_path)

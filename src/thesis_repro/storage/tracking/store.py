@@ -380,7 +380,7 @@ class Store:
                                          (invocation_id,)).fetchone()
             if started is None:
                 raise TrackingError(f"{self.path}: no invocation {invocation_id}")
-            wall = (_dt.datetime.now(_dt.timezone.utc) - _dt.datetime.fromisoformat(started[0])).total_seconds()
+            wall = (_dt.datetime.now(_dt.UTC) - _dt.datetime.fromisoformat(started[0])).total_seconds()
             connection.execute("UPDATE invocations SET ended_at = ?, wall_time_s = ?, status = ?, error = ?, "
                                "log_path = COALESCE(?, log_path) WHERE id = ?",
                                (now(), wall, status, error, log_text(log_path), invocation_id))
