@@ -151,8 +151,8 @@ def no_simulation(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("a simulation started on bad input")
 
-    monkeypatch.setattr("thesis_repro.execution.simulate", refuse)
-    monkeypatch.setattr("thesis_repro.solver.simulate.simulate", refuse)
+    monkeypatch.setattr("thesis_repro.execution.simulate_many", refuse)
+    monkeypatch.setattr("thesis_repro.solver.simulate.simulate_many", refuse)
 
 
 def run_cli(argv: list[str]) -> int:

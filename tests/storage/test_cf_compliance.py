@@ -15,7 +15,7 @@ import xarray as xr
 from compliance_checker.runner import CheckSuite, ComplianceChecker
 
 from thesis_repro.cli.main import main
-from thesis_repro.reproduction.statistics import run_statistics, write_design_table
+from thesis_repro.reproduction.band_tables import run_statistics, write_design_table
 
 CheckSuite.load_all_available_checkers()
 
