@@ -19,6 +19,7 @@ from thesis_repro.frequency.linear import element_load_matrix, from_kernel_input
 from thesis_repro.model.absorbers.base import (
     COUPLING_CENTRIFUGAL,
     COUPLING_DAMPER_FORCE,
+    COUPLING_SPRING,
     COUPLING_VISCOUS,
     COUPLING_VOIGT,
     COUPLING_VOIGT_LISTING,
@@ -78,7 +79,8 @@ def test_kernel_and_linear_model_take_the_same_step_for_every_design(project_con
 
 
 def test_every_coupling_kind_is_linearised_as_the_kernel_applies_it(make_case):
-    """Voigt (both sign conventions) and the cross-DOF damper, attached to the free-end chain."""
+    """Voigt (both sign conventions), the cross-DOF damper and the linear spring, attached to the
+    free-end chain."""
     case = make_case("free_end", 3000, "corrected")
     inputs, assembly = kernel_inputs(case)
     n = assembly.chain.n_points
@@ -87,12 +89,31 @@ def test_every_coupling_kind_is_linearised_as_the_kernel_applies_it(make_case):
                                     [COUPLING_VOIGT_LISTING, theta18, theta19, -1],
                                     [COUPLING_DAMPER_FORCE, y19, y18, y17],
                                     [COUPLING_VISCOUS, theta19, theta18, -1],
-                                    [COUPLING_CENTRIFUGAL, theta19, theta19, -1]], dtype=np.int64))
+                                    [COUPLING_CENTRIFUGAL, theta19, theta19, -1],
+                                    [COUPLING_SPRING, theta19, theta18, -1]], dtype=np.int64))
     inputs = inputs._replace(coef=np.array([[2.0, 3.0e4, 1.5, 40.0], [1.0, 2.0e4, 0.7, 10.0], [5.0, 0, 0, 0],
-                               [3.0, 0, 0, 0], [1e-3, 1e5, 0, 0]]))
+                               [3.0, 0, 0, 0], [1e-3, 1e5, 0, 0], [4.0e5, 0, 0, 0]]))
     names = tuple(f"dof{d}" for d in range(inputs.dof_inertia.shape[0]))
     mismatch = step_mismatch(inputs, from_kernel_inputs(inputs, names), np.random.default_rng(3))
     assert mismatch < TOLERANCE
+
+
+def test_the_spring_coupling_acts_on_both_dofs_with_opposite_signs(make_case):
+    """A torsional spring k (θ19 − θ_ring) to an extra ring DOF: the kernel's step equals the linear
+    model's; the same model without the spring (negative control) misses it by orders of magnitude."""
+    case = make_case("free_end", 3000, "corrected")
+    inputs, assembly = kernel_inputs(case)
+    n = assembly.chain.n_points
+    theta19, ring = 2 * n - 1, 2 * n
+    inputs = inputs._replace(dof_inertia=np.append(inputs.dof_inertia, 0.05),
+                             couplings=np.array([[COUPLING_SPRING, theta19, ring, -1]], dtype=np.int64),
+                             coef=np.array([[2.0e5, 0, 0, 0]]))
+    names = tuple(f"dof{d}" for d in range(inputs.dof_inertia.shape[0]))
+    model = from_kernel_inputs(inputs, names)
+    assert model.stiffness[ring, ring] == 2.0e5 and model.stiffness[ring, theta19] == -2.0e5
+    assert step_mismatch(inputs, model, np.random.default_rng(11)) < TOLERANCE
+    without = from_kernel_inputs(inputs._replace(coef=np.zeros((1, 4))), names)
+    assert step_mismatch(inputs, without, np.random.default_rng(11)) > 1000 * TOLERANCE
 
 
 @pytest.mark.parametrize("entry", ["bearing_damper", "inter_point_damper", "stiffness"])

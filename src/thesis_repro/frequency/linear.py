@@ -34,6 +34,7 @@ import numpy as np
 from thesis_repro.model.absorbers.base import (
     COUPLING_CENTRIFUGAL,
     COUPLING_DAMPER_FORCE,
+    COUPLING_SPRING,
     COUPLING_VISCOUS,
     COUPLING_VOIGT,
     COUPLING_VOIGT_LISTING,
@@ -210,6 +211,8 @@ def _add_couplings(stiffness: np.ndarray, damping: np.ndarray, couplings: np.nda
         kind, a, b = int(row[0]), int(row[1]), int(row[2])
         if kind == COUPLING_VISCOUS:           # −c(ω_a − ω_b) on a, + on b
             _add_pair(damping, a, b, c[0], c[0])
+        elif kind == COUPLING_SPRING:          # −k(x_a − x_b) on a, + on b
+            _add_pair(stiffness, a, b, c[0], c[0])
         elif kind == COUPLING_CENTRIFUGAL:     # −K sin θ_a Ω² on a
             stiffness[a, a] += c[0] * c[1]
         elif kind in (COUPLING_VOIGT, COUPLING_VOIGT_LISTING):

@@ -23,6 +23,7 @@ from numba import njit
 from thesis_repro.model.absorbers.base import (
     COUPLING_CENTRIFUGAL,
     COUPLING_DAMPER_FORCE,
+    COUPLING_SPRING,
     COUPLING_VISCOUS,
     COUPLING_VOIGT,
     COUPLING_VOIGT_LISTING,
@@ -222,6 +223,10 @@ def integrate(q0, u0, chain, dof_inertia, couplings, coef, force_params, piston_
                     load[b] = load[b] + coef[e, 0] * (coef[e, 1] * strain + coef[e, 3] * relative_rate)
                 elif kind == COUPLING_DAMPER_FORCE:
                     load[a] = load[a] + coef[e, 0] * (u[b] - u[couplings[e, 3]])
+                elif kind == COUPLING_SPRING:  # k (x_a − x_b): −on a, +on b
+                    spring = coef[e, 0] * (q[a] - q[b])
+                    load[a] = load[a] - spring
+                    load[b] = load[b] + spring
             for d in range(n_dof):
                 accels[stage, d] = load[d] / dof_inertia[d]
         # Z = Z + D1*(YD(1) + YD(4) + 2*(YD(3) + YD(2)))/6   (loop 165)

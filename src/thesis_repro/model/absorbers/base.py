@@ -36,6 +36,8 @@ COUPLING_VOIGT_LISTING = 4  # as COUPLING_VOIGT, but b receives A' (G' ε + μ r
                             # elastomer listing's anti-dissipative ring damping sign
 COUPLING_DAMPER_FORCE = 5   # force coef0 (v_b − v_c) on a [lbf]: a damper whose velocities are
                             # taken from other DOFs (the elastomer listing's ring, CD(19)*(Y(18)−Y(20)))
+COUPLING_SPRING = 6       # linear spring k (x_a − x_b): −on a, +on b (a torsional spring between two
+                          # rotations, or a spring between two translations). coef0 = k [lbf·in/rad or lbf/in]
 
 
 @dataclass(frozen=True)
