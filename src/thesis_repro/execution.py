@@ -45,6 +45,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
     log = sys.stderr if log is None else log
     written = []
+    noted: set[tuple[str, str, str]] = set()  # each design change is said once per call
     for index, (case, output) in enumerate(zip(cases, outputs), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
         print(f"{label}: simulating ...", file=log, flush=True)
@@ -63,6 +64,11 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
                              time_s=error.time_s, t_skip=case["solver"]["t_skip"])
             print(f"{label}: DIVERGED: {error}; no NetCDF written", file=log, flush=True)
             continue
+        for note in result.notes:
+            if (case["design"], case["fidelity"], note) not in noted:
+                noted.add((case["design"], case["fidelity"], note))
+                print(f"note: design {case['design']} ({case['fidelity']} fidelity) does not run as designed: "
+                      f"{note}", file=log, flush=True)
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"])

@@ -6,8 +6,11 @@ import copy
 
 import numpy as np
 import pytest
+import xarray as xr
+import yaml
 
 from helpers import assert_design_rejected, assert_matches_reference, read_reference
+from thesis_repro.cli.main import main
 from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers import flywheel
@@ -96,3 +99,46 @@ def test_missing_flywheel_field_is_rejected(project_config):
     del design["IDF"]
     with pytest.raises(ConfigError, match="design 'flywheel_3'.*required field 'IDF'"):
         validate_design("flywheel_3", design, "designs.yaml")
+
+
+USER_FLYWHEEL = {"type": "flywheel", "title": "Annular flywheel 8 x 3 x 1.5", "ODF": 8.0, "IDF": 3.0, "Lf": 1.5}
+
+
+def test_truncation_is_reported_with_designed_and_effective_values(crankshaft):
+    """The 8 x 3 x 1.5 in annulus under the INTEGER quirk runs 1 in thick with a 1 in bore radius in
+    the inertia: one note with the mass and inertia change, and the effective values."""
+    assembly = flywheel.assemble(crankshaft, USER_FLYWHEEL, THESIS_SWITCHES, 4000)
+    assert assembly.effective == {"Lf": 1.0, "IDF_inertia": 2.0}
+    [note] = assembly.notes
+    for fragment in ("flywheel_integer_dimensions", "Lf = 1.5 in runs as 1 in", "IDF/2 = 1.5 in runs as 1 in",
+                     "mass -33 %", "rotary inertia -34 %", "corrected fidelity"):
+        assert fragment in note, (fragment, note)
+
+
+@pytest.mark.parametrize("design, switches", [
+    ({**USER_FLYWHEEL}, TEXT_SWITCHES),                                   # the switch off
+    ({**USER_FLYWHEEL, "IDF": 2.0, "Lf": 1.0}, THESIS_SWITCHES),          # whole inches, even bore
+])
+def test_a_design_that_runs_as_designed_has_no_note(crankshaft, design, switches):
+    """Negative controls: nothing is said when nothing changes."""
+    assembly = flywheel.assemble(crankshaft, design, switches, 4000)
+    assert assembly.notes == () and assembly.effective == {}
+
+
+def test_simulate_says_so_in_one_line_and_the_file_records_both_values(tmp_path, capsys):
+    """The CLI with a user's designs file: one note line on stderr in the thesis fidelity, none in the
+    corrected one; the NetCDF holds design_Lf (as designed) and effective_Lf (as run)."""
+    (tmp_path / "mine_designs.yaml").write_text(yaml.safe_dump({"annulus": USER_FLYWHEEL}))
+    (tmp_path / "mine.yaml").write_text(yaml.safe_dump({"designs_file": str(tmp_path / "mine_designs.yaml")}))
+    expected = {"thesis": (1, 1.0, 2.0), "corrected": (0, 1.5, 3.0)}
+    for fidelity, (notes, lf, idf_inertia) in expected.items():
+        output = tmp_path / f"{fidelity}.nc"
+        assert main(["simulate", "annulus", "--rpm", "4000", "--fidelity", fidelity, "--config",
+                     str(tmp_path / "mine.yaml"), "--set", "n_samples=64", "-o", str(output)]) == 0
+        lines = [line for line in capsys.readouterr().err.splitlines() if line.startswith("note:")]
+        assert len(lines) == notes, lines
+        with xr.open_dataset(output) as ds:
+            assert ds.attrs["design_Lf"] == 1.5
+            assert ds.attrs["effective_Lf"] == lf
+            assert ds.attrs.get("effective_IDF_inertia", ds.attrs["effective_IDF"]) == idf_inertia
+            assert ("runs as 1 in" in ds.attrs["design_changes"]) == bool(notes)

@@ -14,7 +14,7 @@ output window:
 from __future__ import annotations
 
 import time as wallclock
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -38,6 +38,9 @@ class SimulationResult:
         n_steps: RK4 steps taken.
         wall_time_s: kernel wall time [s] (compilation excluded).
         dt: the RK4 step [s].
+        effective: values the absorber ran with in place of the design's own (a switch changed
+            them), ``name -> value`` (:class:`~thesis_repro.model.absorbers.base.Assembly`).
+        notes: one line per such change.
     """
 
     positions: np.ndarray
@@ -49,6 +52,8 @@ class SimulationResult:
     n_steps: int
     wall_time_s: float
     dt: float
+    effective: dict = field(default_factory=dict)
+    notes: tuple = ()
 
     @property
     def true_time(self) -> np.ndarray:
@@ -120,5 +125,5 @@ def simulate(case: dict, initial_positions=None) -> SimulationResult:
         positions=positions[:recorded], listing_time=listing_time[:recorded], step=steps[:recorded],
         n_points=assembly.chain.n_points, extra_dof_names=assembly.extra_dof_names,
         status="ok" if status == kernel.STATUS_OK else "window_incomplete",
-        n_steps=int(n_steps), wall_time_s=wall, dt=dt,
+        n_steps=int(n_steps), wall_time_s=wall, dt=dt, effective=dict(assembly.effective), notes=assembly.notes,
     )

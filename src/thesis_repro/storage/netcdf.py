@@ -9,7 +9,8 @@ Layout of ``results/runs/{fidelity}/{design}/{rpm}.nc``:
   ``listing_time`` (the program's T, s, which drifts in float32), and
   ``absorber_rotation`` (rad) for extra DOFs;
 * global attributes: design, rpm, fidelity, every switch and solver setting, the design
-  parameters, the effective configuration (JSON) and its SHA-256, code version, package
+  parameters as designed (``design_*``) and as run (``effective_*``, with ``design_changes``
+  saying what a switch changed), the effective configuration (JSON) and its SHA-256, code version, package
   versions, host, wall time and µs per RK4 step.
 
 Files are written atomically (temporary file in the same folder, then rename).
@@ -94,6 +95,10 @@ def result_dataset(result: SimulationResult, case: dict) -> xr.Dataset:
     attrs.update({f"switch_{k}": _attr(v) for k, v in case["switches"].items()})
     attrs.update({f"solver_{k}": _attr(v) for k, v in case["solver"].items()})
     attrs.update({f"design_{k}": _attr(v) for k, v in case["absorber"].items() if k not in ("title", "description")})
+    # the values the absorber ran with: the design's own unless a switch changed them (then a note says how)
+    designed = {k: v for k, v in case["absorber"].items() if k not in ("type", "title", "description")}
+    attrs.update({f"effective_{k}": _attr(v) for k, v in {**designed, **result.effective}.items()})
+    attrs["design_changes"] = "; ".join(result.notes) or "none: the design runs as designed"
     attrs.update({f"code_{k}": _attr(v) for k, v in code_version().items()})
     attrs.update({f"version_{k}": v for k, v in package_versions().items()})
     attrs.update({f"host_{k}": _attr(v) for k, v in host().items()})

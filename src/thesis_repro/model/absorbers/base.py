@@ -92,13 +92,21 @@ class Coupling:
 
 @dataclass(frozen=True)
 class Assembly:
-    """The crankshaft with an absorber attached, ready for the kernel."""
+    """The crankshaft with an absorber attached, ready for the kernel.
+
+    ``effective`` names every value the assembly uses in place of the design's own (a switch
+    such as the thesis fidelity's INTEGER truncation changed it): ``name -> value`` in the unit
+    of the parameter of that name (or the unit its note states); ``notes`` says in one line
+    each what changed and by how much. Both are empty when the design runs as designed; the
+    case runner prints the notes and the NetCDF file records designed and effective values.
+    """
 
     chain: ChainModel
     extra_dof_names: tuple[str, ...] = ()
     extra_inertia: tuple = ()          # lbf·in·s² per extra rotational DOF
     couplings: tuple[Coupling, ...] = ()
     notes: tuple[str, ...] = field(default=())
+    effective: dict = field(default_factory=dict)
 
 
 def replace_rear_point(model: ChainModel, mass, inertia) -> ChainModel:

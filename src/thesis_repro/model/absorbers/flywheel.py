@@ -62,8 +62,32 @@ def fortran_integer(value: float) -> int:
     return int(value)
 
 
+def _disk(model, odf, idf, idf_inertia, lf):
+    """(mass [lbf·s²/in], inertia [lbf·in·s²]) of the disk, in the listing's order and the model's dtype."""
+    area, _ = circular_section(odf, idf, model.pi)                          # AREA(19) = pi*(ODF**2 - IDF**2)/4
+    mass = lf * area * model.mass_density                                   # Mass(19) = L(19)*AREA(19)*RO
+    return mass, disk_inertia(mass, lf, model.mass_density, model.pi, odf, idf_inertia)  # II(19), listing form
+
+
+def _truncation_note(params, effective: dict, designed, run) -> str:
+    """One line: how the INTEGER truncation changes the design (in, and % of mass and inertia)."""
+    texts = {"Lf": "Lf = {designed:g} in runs as {value:g} in",
+             "IDF": "IDF = {designed:g} in runs as {value:g} in",
+             "IDF_inertia": "the inertia's bore radius IDF/2 = {half:g} in runs as {value_half:g} in (integer division)"}
+    changes = [texts[name].format(designed=params[name.removesuffix("_inertia")], value=value,
+                                  half=params["IDF"] / 2, value_half=value / 2) for name, value in effective.items()]
+    mass_change, inertia_change = (100 * (float(r) / float(d) - 1) for r, d in zip(run, designed))
+    return (f"switch flywheel_integer_dimensions (the listing's INTEGER IDF and Lf): {'; '.join(changes)}: "
+            f"mass {mass_change:+.0f} %, rotary inertia {inertia_change:+.0f} % against the design "
+            f"(the corrected fidelity runs it as designed)")
+
+
 def assemble(model, params, switches, rpm):
     """Replace point 19 by the flywheel disk (module docstring; ``rpm`` is not used).
+
+    Under ``flywheel_integer_dimensions`` a design whose IDF or Lf is not a whole inch runs
+    truncated: the Assembly's ``effective`` holds ``Lf`` and ``IDF_inertia`` (the diameter
+    2·(IDF/2) the inertia sees, in) and a note gives the change of mass and inertia.
 
     Raises :class:`~thesis_repro.errors.ConfigError` naming the field if the INTEGER
     truncation of the thesis fidelity leaves a flywheel of zero thickness (Lf < 1 in), before
@@ -71,7 +95,6 @@ def assemble(model, params, switches, rpm):
     the design alone, cannot make it.)
     """
     f = model.dtype.type
-    pi, ro = model.pi, model.mass_density
     odf = f(params["ODF"])
     if switches["flywheel_integer_dimensions"]:
         thickness_in = fortran_integer(params["Lf"])   # Lf = 1.25 stores 1
@@ -89,7 +112,13 @@ def assemble(model, params, switches, rpm):
     else:
         idf = idf_inertia = f(params["IDF"])
         lf = f(params["Lf"])
-    area, _ = circular_section(odf, idf, pi)                     # AREA(19) = pi*(ODF**2 - IDF**2)/4
-    mass = lf * area * ro                                        # Mass(19) = L(19)*AREA(19)*RO
-    inertia = disk_inertia(mass, lf, ro, pi, odf, idf_inertia)   # II(19), listing form
-    return Assembly(chain=replace_rear_point(model, mass, inertia))
+    mass, inertia = _disk(model, odf, idf, idf_inertia, lf)
+    chain = replace_rear_point(model, mass, inertia)
+    effective = {name: float(value) for name, value, designed in
+                 (("Lf", lf, params["Lf"]), ("IDF", idf, params["IDF"]), ("IDF_inertia", idf_inertia, params["IDF"]))
+                 if value != f(designed)}
+    if not effective:
+        return Assembly(chain=chain)
+    designed = _disk(model, odf, f(params["IDF"]), f(params["IDF"]), f(params["Lf"]))
+    return Assembly(chain=chain, notes=(_truncation_note(params, effective, designed, (mass, inertia)),),
+                    effective=effective)
