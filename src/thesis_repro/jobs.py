@@ -115,7 +115,7 @@ def tuning_job(snakemake_config: dict, design: str, output: str, log_path: str) 
 
 
 def report_job(snakemake_config: dict, results_dir: str, output: str, log_path: str) -> None:
-    """``reports/index.html``."""
+    """The HTML report (the config's ``report_file``, with its ``report_settings``)."""
 
     def work(log):
         config = load_workflow_config(snakemake_config)

@@ -206,3 +206,34 @@ def test_describe_lists_the_configuration_by_speed(plan):
     assert text.startswith("free_end --set t_skip=0.9 (1500–5000); "
                            "free_end --set t_skip=0.9 --set t_skip=0.8 (5500); [unreproducible] (6000)")
     assert plan.describe("ideal_1", "as_run").startswith("ideal_10 (1500–2500); ideal_1 (3000–6000)")
+
+
+# ---------------------------------------------------------------------------------------------
+# Runs the workflow does not simulate: skipped with one line, not refused
+# ---------------------------------------------------------------------------------------------
+
+
+def test_a_corrected_only_workflow_skips_every_thesis_run(project_config):
+    """fidelities: [corrected] is not refused: every published (thesis) run is not_run, with the reason."""
+    config = {**project_config, "fidelities": ["corrected"]}
+    plan = build_plan(config)
+    assert plan.variants == {} and plan.variant_jobs(5) == []
+    resolution = plan.resolve("free_end", "as_run", 3000)
+    assert resolution.status == "not_run"
+    assert "fidelity 'thesis' is not run by the workflow" in resolution.reason
+    line = plan.skipped_line()
+    assert "\n" not in line and "every published run skipped" in line and "corrected" in line
+
+
+def test_runs_of_designs_the_workflow_does_not_run_are_skipped_with_one_line(project_config):
+    config = {**project_config, "designs": ["free_end", "flywheel_1"]}
+    plan = build_plan(config)
+    assert plan.resolve("ideal_10", "as_run", 3000).status == "not_selected"
+    assert plan.resolve("free_end", "as_run", 3000).status == "planned"
+    line = plan.skipped_line()
+    assert "\n" not in line and "ideal_10" in line and "roller_1" in line and "free_end" not in line
+
+
+def test_the_full_workflow_skips_nothing(plan):
+    """Negative control: the shipped configuration runs every published run's design."""
+    assert plan.skipped == "" and plan.skipped_line() is None

@@ -1,10 +1,13 @@
-# The HTML report: reports/index.html, and the data of its sections that the
+# The HTML report: the config's report_file (reports/index.html by default), and the data of its sections that the
 # workflow's own runs do not give (thesis_repro.report): the quirk ablation's extra runs
 # (results/ablation/{switch}/), the elastomer divergence evidence (results/findings/), and
-# the analyses beyond the thesis (results/beyond/). What they compute is config/report.yaml.
+# the analyses beyond the thesis (results/beyond/). What they compute is the config's report_settings
+# (the shipped config/report.yaml by default).
 from thesis_repro.studies.ablation import ablated_switches, ablation_case_jobs
-from thesis_repro.report.build import template_files
-from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
+from thesis_repro.report.build import report_file, template_files
+from thesis_repro.studies.settings import load_report_settings, report_settings_file
+
+REPORT_SETTINGS_FILE = str(report_settings_file(SETTINGS))
 
 try:
     REPORT_SETTINGS = load_report_settings(SETTINGS)
@@ -19,7 +22,7 @@ DIVERGENCE_OUTPUT = f"{RESULTS}/findings/elastomer_divergence.json"
 BEYOND_OUTPUTS = [f"{RESULTS}/beyond/modes.nc", f"{RESULTS}/beyond/campbell.nc", f"{RESULTS}/beyond/agreement.nc",
                   *(f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]),
                   *(f"{RESULTS}/beyond/tuning/{design}.nc" for design in TUNED_DESIGNS)]
-REPORT_OUTPUT = "reports/index.html"
+REPORT_OUTPUT = str(report_file(SETTINGS))
 
 wildcard_constraints:
     switch="|".join(ABLATION_SWITCHES) or "^$",

@@ -39,7 +39,7 @@ rule design_tables:
 
 rule diff:
     input:
-        table_outputs(RUN_PLAN.fidelity),
+        [] if RUN_PLAN.skipped else table_outputs(RUN_PLAN.fidelity),
         runs=RUN_PLAN.source,
         published=sorted(str(p) for p in published_directory().glob("table*.csv")),
     output:

@@ -9,6 +9,8 @@ try:
     RUN_PLAN = build_plan(SETTINGS)
 except ConfigError as error:
     sys.exit(f"thesis-repro: run configuration error: {error}")
+if RUN_PLAN.skipped_line():  # published runs of other fidelities or designs: skipped, not refused
+    print(f"thesis-repro: {RUN_PLAN.skipped_line()}", file=sys.stderr)
 
 for variant_index, variant_job in enumerate(RUN_PLAN.variant_jobs(CASES_PER_JOB)):
 

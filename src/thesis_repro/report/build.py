@@ -29,10 +29,15 @@ from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import DIFF_JSON
-from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
+from thesis_repro.studies.settings import load_report_settings
 
-#: Default output of the command line, relative to the repository.
+#: Default output (the config's ``report_file`` unless it names another), relative to the working directory.
 DEFAULT_OUTPUT = Path("reports") / "index.html"
+
+
+def report_file(config: dict) -> Path:
+    """Where the report of a workflow configuration goes: its ``report_file``, else :data:`DEFAULT_OUTPUT`."""
+    return Path(config.get("report_file") or DEFAULT_OUTPUT)
 TEMPLATE = "index.html.j2"
 
 
@@ -146,9 +151,10 @@ def _case_files(results: ResultSet, results_dir: Path) -> list[str]:
 
 
 def build_report(config: dict, results_dir: Path | str, output: Path | str,
-                 settings_file: Path | str = REPORT_SETTINGS_FILE) -> Path:
+                 settings_file: Path | str | None = None) -> Path:
     """Build the report from the results in ``results_dir`` for the loaded workflow
-    ``config`` and write it to ``output`` (atomically). Raises
+    ``config`` and write it to ``output`` (atomically); ``settings_file`` defaults to the
+    config's ``report_settings`` (:func:`~thesis_repro.studies.settings.report_settings_file`). Raises
     :class:`~thesis_repro.errors.ConfigError` if the results directory has no computed
     tables or a configuration is invalid."""
     results_dir = Path(results_dir)

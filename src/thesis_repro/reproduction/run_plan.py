@@ -147,7 +147,8 @@ class RunPlan:
     ``fidelity`` is the fidelity of the runs file; ``titles`` maps run names to their
     titles; ``tables`` maps table numbers to :class:`TablePlan`;
     ``resolutions`` maps ``(run, kind, rpm)`` to :class:`Resolution`; ``variants`` maps
-    each variant result path to its case configuration.
+    each variant result path to its case configuration; ``skipped`` says why no run is
+    planned at all (the runs file's fidelity is not among the workflow's), else it is empty.
     """
 
     source: str
@@ -157,6 +158,19 @@ class RunPlan:
     tables: dict[int, TablePlan]
     resolutions: dict[tuple[str, str, float], Resolution] = field(default_factory=dict)
     variants: dict[str, dict] = field(default_factory=dict)
+    skipped: str = ""
+
+    def skipped_line(self) -> str | None:
+        """One line naming the published runs the workflow does not simulate and why (their
+        fidelity or their designs are not the workflow's), or ``None`` if every run is planned."""
+        if self.skipped:
+            return f"{self.source}: every published run skipped: {self.skipped}"
+        designs = sorted({r.design for r in self.resolutions.values() if r.status == "not_selected"})
+        if not designs:
+            return None
+        runs = sorted({r.run for r in self.resolutions.values() if r.status == "not_selected"})
+        return (f"{self.source}: {len(runs)} of {len(self.titles)} published runs skipped in part or whole: their "
+                f"designs are not among the workflow's designs ({', '.join(designs)})")
 
     def resolve(self, run: str, kind: str, rpm: float) -> Resolution:
         """The resolution of ``run``'s ``kind`` spec at ``rpm`` rev/min (``not_run`` if not a workflow speed)."""
@@ -165,6 +179,8 @@ class RunPlan:
         found = self.resolutions.get((run, kind, rpm))
         if found is not None:
             return found
+        if self.skipped:
+            return Resolution(run, kind, rpm, "not_run", self.skipped)
 
         return Resolution(run, kind, rpm, "not_run",
                           f"{rpm_label(rpm)} rev/min is not among the workflow's speeds_rpm")
@@ -384,9 +400,9 @@ def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = No
         if key not in document:
             raise ConfigError(f"{source}: required field {key!r} is missing")
     fidelity = document["fidelity"]
-    if fidelity not in config["fidelities"]:
-        raise ConfigError(f"{source}: fidelity: {fidelity!r} is not run by the workflow; allowed: "
-                          f"{', '.join(config['fidelities'])} (config fidelities)")
+    if fidelity not in config["fidelity_table"]:
+        raise ConfigError(f"{source}: fidelity: {fidelity!r} is not defined in {config['sources']['fidelities']}; "
+                          f"allowed: {', '.join(config['fidelity_table'])}")
     runs = document["runs"]
     if not isinstance(runs, dict) or not runs:
         raise ConfigError(f"{source}: runs: must map run names to their as_run and as_printed specs")
@@ -408,6 +424,10 @@ def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = No
 
     speeds = tuple(config["speeds_rpm"])
     plan = RunPlan(source, fidelity, speeds, titles, tables)
+    if fidelity not in config["fidelities"]:
+        plan.skipped = (f"fidelity {fidelity!r} is not run by the workflow (config fidelities: "
+                        f"{', '.join(config['fidelities'])})")
+        return plan
     cases = _Cases(config, fidelity)
     selected = list(config["designs"])
     plain_by_hash: dict[str, tuple[str, str]] = {}   # physics hash -> (file, config hash)

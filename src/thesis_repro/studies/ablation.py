@@ -64,11 +64,14 @@ def ablation_speeds(config: dict, settings: ReportSettings) -> list:
 
 
 def ablated_switches(config: dict, settings: ReportSettings, runs_file: Path | str = RUNS_FILE) -> list[str]:
-    """The switches whose group the workflow can ablate: every design of the group's runs is
-    among the workflow's designs, and some ablation speed among its speeds."""
+    """The switches whose group the workflow can ablate: the runs file's fidelity is among the
+    workflow's fidelities, every design of the group's runs among its designs, and some
+    ablation speed among its speeds."""
     if not ablation_speeds(config, settings):
         return []
     runs_document = read_yaml(Path(runs_file))
+    if runs_document["fidelity"] not in config["fidelities"]:
+        return []
     return [switch for switch, group in settings.ablation_switches.items()
             if set(group_designs(config, runs_document, group)) <= set(config["designs"])]
 

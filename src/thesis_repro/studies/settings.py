@@ -192,13 +192,21 @@ def _tuning(value, where: str, config: dict) -> tuple:
             _count(value["max_evaluations"], f"{where}.max_evaluations"), tuple(checked_ranges), designs)
 
 
-def load_report_settings(config: dict, path: Path | str = REPORT_SETTINGS_FILE,
+def report_settings_file(config: dict) -> Path:
+    """The report settings file of a workflow configuration: its ``report_settings`` (relative to
+    the working directory), else the shipped :data:`REPORT_SETTINGS_FILE`."""
+    return Path(config.get("report_settings") or REPORT_SETTINGS_FILE)
+
+
+def load_report_settings(config: dict, path: Path | str | None = None,
                          runs_file: Path | str = RUNS_FILE) -> ReportSettings:
-    """Read and validate the report configuration ``path`` against the loaded workflow
-    ``config`` (:func:`thesis_repro.config.loader.load_config`) and the runs file.
+    """Read and validate the report configuration ``path`` (default: the config's
+    :func:`report_settings_file`) against the loaded workflow ``config``
+    (:func:`thesis_repro.config.loader.load_config`) and the runs file.
 
     Raises :class:`~thesis_repro.errors.ConfigError` naming the file and the field.
     """
+    path = report_settings_file(config) if path is None else path
     source = str(path)
     document = _mapping(read_yaml(Path(path)), source, _TOP_KEYS)
     runs_document = read_yaml(Path(runs_file))

@@ -33,3 +33,11 @@ properties:
     type: integer
     minimum: 1
     description: how many speeds one Snakemake job simulates (outputs stay one file per case)
+  report_file:
+    type: string
+    minLength: 1
+    description: "the HTML report the workflow and `thesis-repro report` write (relative to the working directory; default reports/index.html)"
+  report_settings:
+    type: string
+    minLength: 1
+    description: "the report's settings file (what the report computes beyond the workflow; default: the shipped report.yaml)"
