@@ -1,7 +1,8 @@
 """The thesis-repro command line: one subcommand per task, each with --help.
 
 ``simulate`` and ``designs`` (:mod:`thesis_repro.cli.cases`), ``stats`` and ``diff``
-(:mod:`thesis_repro.cli.results`), ``runs`` (:mod:`thesis_repro.cli.runs`), ``report``
+(:mod:`thesis_repro.cli.results`), ``compare`` (:mod:`thesis_repro.cli.compare`), ``runs``
+(:mod:`thesis_repro.cli.runs`), ``report``
 (:mod:`thesis_repro.cli.report`). A configuration problem ends with exit status 2 and one
 line naming the field; a diverged case with exit status 3; never with a traceback.
 """
@@ -12,7 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from thesis_repro.cli import cases, report, results, runs
+from thesis_repro.cli import cases, compare, report, results, runs
 from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError
 
 EXIT_CONFIG = 2
@@ -30,7 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="thesis-repro", description="The thesis-repro command line: reproduces "
                                      "W. S. Pope (1997), crankshaft bending vibration absorbers.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (cases, results, runs, report):
+    for module in (cases, results, compare, runs, report):
         module.add_commands(commands, _add_config_argument)
     return parser
 
