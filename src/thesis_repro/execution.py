@@ -72,8 +72,9 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"])
-        print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step, "
-              f"{time.perf_counter() - start:.1f} s -> {output}"
+        print(f"{label}: {result.n_steps} steps, kernel {result.wall_time_s:.1f} s ({result.us_per_step:.3f} us/step), "
+              f"compile or cache load {result.compile_time_s:.1f} s, total {time.perf_counter() - start:.1f} s "
+              f"-> {output}"
               + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
               file=log, flush=True)
         written.append(Path(output))

@@ -88,3 +88,47 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch, make_case):
     with pytest.raises(OSError, match="disk full"):
         write_atomic(dataset, target)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_simulate_takes_several_speeds_and_stats_several_files(tmp_path, capsys):
+    """One command per design for a speed list (-o with {rpm}); stats of every file in one call;
+    the kernel time is reported apart from the compile (or cache load) time."""
+    pattern = tmp_path / "free_end_{rpm}.nc"
+    assert main(["simulate", "free_end", "--rpm", "6000", "5500", "--set", "n_samples=64", "-o", str(pattern)]) == 0
+    progress = [line for line in capsys.readouterr().err.splitlines() if "steps, kernel" in line]
+    assert len(progress) == 2 and all("compile or cache load" in line for line in progress)
+    files = [tmp_path / "free_end_6000.nc", tmp_path / "free_end_5500.nc"]
+    for path, rpm in zip(files, (6000, 5500)):
+        with xr.open_dataset(path) as ds:
+            assert ds.attrs["rpm"] == rpm
+    assert main(["stats", *map(str, files), "--json"]) == 0
+    documents = json.loads(capsys.readouterr().out)
+    assert [d["rpm"] for d in documents] == [6000.0, 5500.0]
+    assert documents[0]["sum_19"] != documents[1]["sum_19"]
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--rpm", "6000", "5500", "-o", "x.nc"], "-o/--output: 'x.nc' names one file for 2 speeds; put {rpm} in it"),
+    (["--rpm", "6000", "6000", "-o", "x_{rpm}.nc"], "--rpm: 6000 6000: a speed is given twice"),
+])
+def test_simulate_refuses_a_speed_list_it_cannot_write(tmp_path, capsys, monkeypatch, args, fragment):
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", "free_end", *args]) == EXIT_CONFIG
+    assert fragment in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []  # nothing simulated, nothing written
+
+
+def test_designs_columns_line_up_for_any_name_length(tmp_path, capsys):
+    import yaml
+
+    long_name = "annular_flywheel_8x3x1p5_castor"
+    (tmp_path / "d.yaml").write_text(yaml.safe_dump({long_name: {"type": "flywheel", "ODF": 8.0, "IDF": 3.0,
+                                                                 "Lf": 1.5}}))
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({"designs_file": str(tmp_path / "d.yaml")}))
+    assert main(["designs", "--config", str(tmp_path / "c.yaml")]) == 0
+    heads = [line for line in capsys.readouterr().out.splitlines() if line[:1] in ("*", " ") and line[2:3] != " "]
+    names = {line.split()[1] if line.startswith("*") else line.split()[0] for line in heads}
+    assert long_name in names and "free_end" in names          # the user's design beside the built-in ones
+    columns = {line.index(" " + kind + " ") for line in heads for kind in ("flywheel", "theoretical_damper")
+               if " " + kind + " " in line}
+    assert len(columns) == 1, heads                             # every type starts in the same column

@@ -16,7 +16,7 @@ import pytest
 import helpers.report as report_support
 
 COMMAND = (sys.executable, "-m", "thesis_repro")
-SUBCOMMANDS = ("simulate", "designs", "stats", "diff", "runs", "report")
+SUBCOMMANDS = ("simulate", "designs", "stats", "diff", "compare", "runs", "report")
 
 
 def thesis_repro(*args: str, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess:
@@ -48,6 +48,7 @@ def test_help_is_plain_text(args, tmp_path):
     (("diff",), 2),
     (("report",), 2),
     (("stats", "missing.nc"), 2),
+    (("compare", "ideal_10"), 2),
     (("simulate", "free_end", "--rpm", "6000", "--set", "n_samples=64", "-o", "x.nc"), 0),
 ])
 def test_every_command_from_an_empty_directory(args, status, tmp_path):
@@ -80,6 +81,9 @@ def test_every_command_with_results(small):
     stats = thesis_repro("stats", "results/runs/thesis/free_end/4000.nc", cwd=cwd)
     assert_clean(stats, 0)
     assert "sum 10th" in stats.stdout
+    compare = thesis_repro("compare", "ideal_100", "elastomer_1", "--point", "19", *config, cwd=cwd)
+    assert_clean(compare, 0)
+    assert "than free_end (" in compare.stdout and "point 19 sum: better at" in compare.stdout
     report = thesis_repro("report", *config, "-o", "again.html", cwd=cwd)
     assert_clean(report, 0)
     assert (cwd / "again.html").read_text().startswith("<!DOCTYPE html>")

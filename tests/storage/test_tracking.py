@@ -321,6 +321,10 @@ def test_compare_shows_only_what_differs(populated, capsys):
     assert "switches that differ" not in out  # same fidelity
     for same in ("max_10", "solver.dt", "model.bearings.stiffness", "switches.float32"):
         assert same not in out
+    [sum_line] = [line for line in out.splitlines() if line.strip().startswith("sum_10")]
+    first, third = (float(v) for v in sum_line.split()[1:3])
+    direction = "lower than run 1 (better)" if third < first else "higher than run 1 (worse)"
+    assert direction in sum_line and "run 3 against run 1 (run 3 / run 1 - 1)" in out  # which way, in words
 
     code, out, _ = runs_cli(capsys, "compare", "1", "2", "--db", str(populated.path), "--format", "json")
     comparison = json.loads(out)

@@ -27,22 +27,28 @@ def command_diff(args: argparse.Namespace) -> int:
     return diff.exit_code
 
 
-def command_stats(args: argparse.Namespace) -> int:
-    """``thesis-repro stats FILE.nc``: print the four band statistics of one run."""
-
+def _file_statistics(path: Path):
+    """The band statistics of one case file; :class:`ConfigError` naming the file if it has none."""
     try:
-        stats = run_statistics(args.file)
+        stats = run_statistics(path)
     except StatisticsError as error:
         raise ConfigError(str(error)) from None
     if stats.status != "ok":
-        raise ConfigError(f"{args.file}: the run's window did not fill (status {stats.status}); "
-                          f"no statistics")
+        raise ConfigError(f"{path}: the run's window did not fill (status {stats.status}); no statistics")
+    return stats
+
+
+def command_stats(args: argparse.Namespace) -> int:
+    """``thesis-repro stats FILE.nc…``: print the four band statistics of each run (every file is
+    read before anything is printed; JSON: one object for one file, a list for several)."""
+    every = [(path, _file_statistics(path)) for path in args.files]
     if args.json:
-        print(json.dumps({"file": str(args.file), "design": stats.design, "rpm": stats.rpm,
-                          "fidelity": stats.fidelity, "t_skip": stats.t_skip, "units": "in",
-                          **stats.statistics}, indent=1))
-    else:
-        print(f"{args.file}: {stats.design} at {stats.rpm:g} rev/min, {stats.fidelity} fidelity, "
+        documents = [{"file": str(path), "design": stats.design, "rpm": stats.rpm, "fidelity": stats.fidelity,
+                      "t_skip": stats.t_skip, "units": "in", **stats.statistics} for path, stats in every]
+        print(json.dumps(documents[0] if len(documents) == 1 else documents, indent=1))
+        return 0
+    for path, stats in every:
+        print(f"{path}: {stats.design} at {stats.rpm:g} rev/min, {stats.fidelity} fidelity, "
               f"t_skip {stats.t_skip:g} s")
         for name in STATISTIC_FIELDS:
             kind, point = name.split("_")
@@ -62,10 +68,11 @@ def _tolerance(text: str) -> float:
 
 def add_commands(commands, add_config_argument) -> None:
     """Register the ``stats`` and ``diff`` subcommands on the ``thesis-repro`` parser."""
-    stats = commands.add_parser("stats", help="print the four band statistics of one run",
+    stats = commands.add_parser("stats", help="print the four band statistics of one or more runs",
                                 description="Print sum and max of the FFT amplitude (150-550 Hz, PSPlot "
-                                            "convention) of points 10 and 19 of one case file, in inch.")
-    stats.add_argument("file", type=Path, metavar="FILE.nc", help="a case file written by simulate or snakemake")
+                                            "convention) of points 10 and 19 of each case file, in inch.")
+    stats.add_argument("files", type=Path, nargs="+", metavar="FILE.nc",
+                       help="case files written by simulate or snakemake")
     stats.add_argument("--json", action="store_true", help="print JSON instead of text")
     stats.set_defaults(handler=command_stats)
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, TrackingError
+from thesis_repro.reproduction.comparison import change_text
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.tracking.store import DB_ENV, DB_FILE_NAME, STATUSES, Store, _json
 
@@ -189,10 +190,11 @@ def compare_text(comparison: dict) -> str:
         for key, (left, right) in differ.items():
             change = ""
             if section == "metrics" and isinstance(left, float) and isinstance(right, float) and left:
-                change = f"{100 * (right - left) / abs(left):+.3g} %"
+                change = change_text(right / left - 1, label_a)   # run B against run A, in words
             rows.append([key, _text(left) if left is not None else "-", _text(right) if right is not None else "-",
                          change])
-        header = ["", label_a, label_b] + (["change"] if section == "metrics" else [])
+        header = ["", label_a, label_b] + ([f"{label_b} against {label_a} ({label_b} / {label_a} - 1)"]
+                                           if section == "metrics" else [])
         rendered = _render(header, [row[:len(header)] for row in rows], {1, 2, 3})
         lines.extend("  " + line for line in rendered.splitlines())
     if not any(comparison[s] for s in ("parameters", "switches", "metrics")):

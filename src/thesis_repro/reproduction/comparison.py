@@ -298,6 +298,9 @@ def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, 
     ``fidelity`` at every workflow speed (within ``speed_range`` [rev/min] if given)."""
     config = results.config
     check_request(config, designs, baseline, fidelity, points, speed_range)
+    if not (results.results_dir / "tables" / fidelity).is_dir():
+        raise ConfigError(f"no computed results in {results.results_dir / 'tables' / fidelity}: run `snakemake -j2` "
+                          f"first (or pass --results DIR)")
     rows = []
     speeds = sorted(r for r in config["speeds_rpm"] if _in_range(r, speed_range))
     for rpm in speeds:

@@ -41,6 +41,8 @@ class SimulationResult:
         effective: values the absorber ran with in place of the design's own (a switch changed
             them), ``name -> value`` (:class:`~thesis_repro.model.absorbers.base.Assembly`).
         notes: one line per such change.
+        compile_time_s: wall time [s] of compiling the kernel or loading it from numba's cache
+            (a one-step call before the timed run; not part of ``wall_time_s``).
     """
 
     positions: np.ndarray
@@ -54,6 +56,7 @@ class SimulationResult:
     dt: float
     effective: dict = field(default_factory=dict)
     notes: tuple = ()
+    compile_time_s: float = 0.0
 
     @property
     def true_time(self) -> np.ndarray:
@@ -111,6 +114,7 @@ def simulate(case: dict, initial_positions=None) -> SimulationResult:
             inputs.force_params, inputs.piston_points, inputs.phases, inputs.settings, opts,
             inputs.dt_exact, inputs.t_start_exact, positions, listing_time, steps)
 
+    compile_start = wallclock.perf_counter()
     run(inputs.q.copy(), inputs.u.copy(), options._replace(max_steps=1))  # compile or load the cache
     start = wallclock.perf_counter()
     status, recorded, n_steps = run(inputs.q, inputs.u, options)
@@ -126,4 +130,5 @@ def simulate(case: dict, initial_positions=None) -> SimulationResult:
         n_points=assembly.chain.n_points, extra_dof_names=assembly.extra_dof_names,
         status="ok" if status == kernel.STATUS_OK else "window_incomplete",
         n_steps=int(n_steps), wall_time_s=wall, dt=dt, effective=dict(assembly.effective), notes=assembly.notes,
+        compile_time_s=start - compile_start,
     )
