@@ -2,7 +2,8 @@
 published values, as one self-contained page (inline SVG, inline CSS; opens offline).
 
 :func:`build_report` gathers the sections (the diff summary, Chapters Two to Four with every
-table and figure, the findings, the corrected physics, the analyses beyond the thesis),
+table and figure, the findings, the corrected physics, the designs against the baseline, the
+analyses beyond the thesis),
 renders them with the jinja2 templates of ``templates/`` and writes the page atomically.
 ``thesis-repro report`` (:func:`command_report`) is its command line.
 """
@@ -21,6 +22,7 @@ from thesis_repro.report.catalogue import FIGURES, TABLES
 from thesis_repro.report.chapter_four import chapter_four, chapter_three
 from thesis_repro.report.chapter_two import chapter_two
 from thesis_repro.report.corrected import Corrected
+from thesis_repro.report.designs_against_baseline import designs_against_baseline
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
 from thesis_repro.report.findings import Findings, tracked_runs
 from thesis_repro.report.footer import collect
@@ -173,6 +175,7 @@ def build_report(config: dict, results_dir: Path | str, output: Path | str,
         chapter_four(diff, results, settings.reference),
         Findings(config, settings, diff, results, tracked_runs(results_dir)).section(),
         Corrected(results).section(),
+        designs_against_baseline(results),
         Beyond(results, settings.reference).section(list(settings.tuning_designs), settings.tuned_designs(config)),
     ]
     provenance = collect(config, results_dir, _case_files(results, results_dir))

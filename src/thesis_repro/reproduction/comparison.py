@@ -224,17 +224,21 @@ class DesignComparison:
                            "unavailable": self.unavailable}, indent=1) + "\n"
 
 
+def ranges_text(summary: DesignSummary) -> str:
+    """``better at 3000–4000, 6000 rev/min; worse at 4500 rev/min`` (``no speed`` where there is none)."""
+    def ranges(pairs):
+        text = ", ".join(rpm_label(a) if a == b else f"{rpm_label(a)}–{rpm_label(b)}" for a, b in pairs)
+        return f"{text} rev/min" if text else "no speed"
+
+    return f"better at {ranges(summary.better_ranges)}; worse at {ranges(summary.worse_ranges)}"
+
+
 def summary_text(summary: DesignSummary, baseline: str) -> str:
     """One line: the ranges where the design is better and worse, and the change of the means."""
     if summary.n_speeds == 0:
         return "no speed with both values"
-
-    def ranges(pairs):
-        return ", ".join(rpm_label(a) if a == b else f"{rpm_label(a)}–{rpm_label(b)}" for a, b in pairs) or "none"
-
-    return (f"better at {ranges(summary.better_ranges)} rev/min; worse at {ranges(summary.worse_ranges)} rev/min; "
-            f"mean over {summary.n_speeds} speed(s) {summary.mean_value:.6f} in against {summary.mean_baseline:.6f} "
-            f"in: {change_text(summary.mean_relative, baseline)}")
+    return (f"{ranges_text(summary)}; mean over {summary.n_speeds} speed(s) {summary.mean_value:.6f} in against "
+            f"{summary.mean_baseline:.6f} in: {change_text(summary.mean_relative, baseline)}")
 
 
 def _number(value: float | None) -> str:
