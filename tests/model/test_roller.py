@@ -25,7 +25,7 @@ CORRECTED = {"roller_translation": "with_case", "roller_petroff_radius": "radius
 
 def roller_params(project_config, name="roller_1", **change):
     design = copy.deepcopy(project_config["design_table"][name])
-    return {**{k: design[k] for k in roller.PARAMETERS}, **change}
+    return {**{k: design[k] for k in roller.PARAMETERS if k in design}, **change}
 
 
 def test_listing_properties_are_those_of_the_fortran_program(make_case):
@@ -132,7 +132,7 @@ def test_petroff_radius_switch_is_a_factor_eight(project_config):
     ({"viscous": -1e-6}, ["'viscous'", ">= 0.0"]),
     ({"ODR": 0.0}, ["'ODR'", "> 0.0"]),
     ({"viscous": "castor oil"}, ["'viscous'", "not a finite number"]),
-    ({"clearance": 0.001}, ["'clearance'", "not a parameter of type 'roller'"]),
+    ({"clearance": 0.001}, ["fields 'ODR', 'clearance': give exactly one", "both are given"]),
 ])
 def test_bad_roller_entries_are_rejected(project_config, change, fragments):
     assert_design_rejected(project_config, "roller_1", change, fragments)
@@ -155,3 +155,35 @@ def test_thesis_roller_designs_map_clearances_to_roller_diameters(project_config
         design = designs[f"roller_{number}"]
         assert design["viscous"] == viscosity
         assert (design["ODC"] - design["ODR"]) / 2 == pytest.approx(clearance, rel=1e-9)
+
+
+def test_a_roller_may_be_given_by_its_radial_clearance(project_config, make_case):
+    """Roller Design 1 written as the designer thinks of it, a 0.001 in film, is the listing's ODR = 0.748 in."""
+    design = {k: v for k, v in project_config["design_table"]["roller_1"].items() if k != "ODR"}
+    design["clearance"] = 0.001
+    validate_design("roller_1_by_clearance", design, "my_designs.yaml")
+    assert roller.roller_diameter(design) == pytest.approx(0.748, abs=1e-15)
+    for fidelity in ("thesis", "corrected"):
+        listing = make_case("roller_1", 4000, fidelity)
+        by_clearance = copy.deepcopy(listing)
+        by_clearance["absorber"] = {**design}
+        (a, _), (b, _) = kernel_inputs(listing), kernel_inputs(by_clearance)
+        np.testing.assert_allclose(b.coef, a.coef, rtol=1e-12)
+        np.testing.assert_allclose(b.dof_inertia, a.dof_inertia, rtol=1e-12)
+    thicker = {**design, "clearance": 0.01}       # negative control: the clearance does change the roller
+    case = make_case("roller_1", 4000, "corrected")
+    case["absorber"] = thicker
+    assert not np.allclose(kernel_inputs(case)[0].coef, kernel_inputs(make_case("roller_1", 4000, "corrected"))[0].coef)
+
+
+@pytest.mark.parametrize("change, fragments", [
+    ({"ODR": None}, ["fields 'ODR', 'clearance': give exactly one", "neither is given"]),
+    ({"ODR": None, "clearance": 0.375}, ["field 'clearance'", "leaves no roller", "< ODC/2"]),
+])
+def test_bad_clearance_entries_are_rejected(project_config, change, fragments):
+    design = {k: v for k, v in project_config["design_table"]["roller_1"].items() if change.get(k, 0) is not None}
+    design.update({k: v for k, v in change.items() if v is not None})
+    with pytest.raises(ConfigError) as error:
+        validate_design("castor_roller", design, "my_designs.yaml")
+    for fragment in ["design 'castor_roller'", *fragments]:
+        assert fragment in str(error.value)

@@ -4,7 +4,8 @@ Roller Damper Model"; Chapter Four, "Viscous Roller Damper"; Tables 7–10; Appe
 
 A steel case (disk ODF × Lf) replaces mass point 19. It holds ``n_rollers`` cavities of
 diameter ODC drilled across it, perpendicular to the shaft, at distance d from the axis;
-each holds a roller of diameter ODR and length Lr in a fluid of viscosity ``viscous``. A
+each holds a roller of diameter ODR and length Lr in a fluid of viscosity ``viscous`` (a design
+gives ODR as the listing does, or the radial clearance of the fluid film, ODR = ODC − 2·clearance). A
 roller is a tube (bore IDR = ODR − 2·tube_wall) whose bore is half filled, so its centre of
 mass is off its axis. One extra DOF, the roller angle θ_R (listing ``Y(77)``), joins the
 chain. The equations of the listing (Chapter Three: J_case θ'' = T_input − T_friction,
@@ -92,7 +93,11 @@ PARAMETERS = {
                    minimum=0.0),
     "ODC": Parameter(unit="in", description="cavity diameter (listing ODC)", minimum=0.0, exclusive_minimum=True),
     "ODR": Parameter(unit="in", description="roller outer diameter (listing ODR); radial clearance "
-                                            "= ODC/2 - ODR/2", minimum=0.0, exclusive_minimum=True),
+                                            "= ODC/2 - ODR/2 (give ODR or clearance)", minimum=0.0,
+                     exclusive_minimum=True, required=False),
+    "clearance": Parameter(unit="in", description="radial clearance between roller and cavity, the fluid film: "
+                                                  "ODR = ODC - 2*clearance (give clearance or ODR)",
+                           minimum=0.0, exclusive_minimum=True, required=False),
     "Lr": Parameter(unit="in", description="roller and cavity length (listing Lr)", minimum=0.0,
                     exclusive_minimum=True),
     "tube_wall": Parameter(unit="in", description="radial wall of the roller tube: IDR = ODR - 2*tube_wall "
@@ -119,6 +124,13 @@ SWITCHES = {
 }
 
 
+def roller_diameter(design: dict) -> float:
+    """The roller's outer diameter ODR [in]: as given, or ODC − 2·clearance from the radial clearance."""
+    if "ODR" in design:
+        return design["ODR"]
+    return design["ODC"] - 2 * design["clearance"]
+
+
 def check_geometry(design: dict) -> str | None:
     """A message naming the field if the roller, cavities and case cannot be built, else ``None``.
 
@@ -129,7 +141,15 @@ def check_geometry(design: dict) -> str | None:
     cavity centre d is not checked against ODF/2: the thesis's d = 7 in lies outside its
     8 in case.
     """
-    odf, lf, d, odc, odr, lr = (design[k] for k in ("ODF", "Lf", "d", "ODC", "ODR", "Lr"))
+    given = [k for k in ("ODR", "clearance") if k in design]
+    if len(given) != 1:
+        return (f"fields 'ODR', 'clearance': give exactly one (the roller diameter ODR in, or the radial clearance "
+                f"in, ODR = ODC - 2*clearance); {'both are' if given else 'neither is'} given")
+    if "clearance" in design and not design["clearance"] < design["ODC"] / 2:
+        return (f"field 'clearance': {design['clearance']!r} in leaves no roller in the cavity ODC = "
+                f"{design['ODC']!r} in (must be < ODC/2)")
+    odf, lf, d, odc, lr = (design[k] for k in ("ODF", "Lf", "d", "ODC", "Lr"))
+    odr = roller_diameter(design)
     n = design["n_rollers"]
     if not odr < odc:
         return (f"field 'ODR': roller diameter {odr!r} in must be smaller than the cavity diameter "
@@ -165,6 +185,7 @@ def assemble(model, params, switches, rpm):
     """
     f = model.dtype.type
     pi, ro = model.pi, model.mass_density
+    params = {**params, "ODR": roller_diameter(params)}  # a design given by its clearance: ODR = ODC - 2*clearance
     odf, lf, d, odc, odr, lr, wall, n, viscous = (
         f(params[k]) for k in ("ODF", "Lf", "d", "ODC", "ODR", "Lr", "tube_wall", "n_rollers", "viscous"))
     pairs = n / 2                                    # the listing's factor 2
