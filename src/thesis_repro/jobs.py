@@ -15,7 +15,6 @@ from pathlib import Path
 from thesis_repro.config.loader import load_workflow_config
 from thesis_repro.errors import ConfigError, DivergenceError, TrackingError
 from thesis_repro.execution import prepare_cases, run_cases
-from thesis_repro.frequency.steady_state import sweep
 from thesis_repro.report.build import build_report
 from thesis_repro.reproduction.diff import compute_diff, write_diff_reports
 from thesis_repro.reproduction.run_plan import build_plan
@@ -24,7 +23,13 @@ from thesis_repro.storage.layout import netcdf_path
 from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.storage.tracking import workflow_store
 from thesis_repro.studies.ablation import run_ablation_cases, write_ablation_diff
-from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset, tuning_dataset
+from thesis_repro.studies.beyond_thesis import (
+    agreement_dataset,
+    campbell_dataset,
+    modes_dataset,
+    sweep_dataset,
+    tuning_dataset,
+)
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
 
@@ -71,9 +76,12 @@ def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, l
 
     def work(log):
         config, settings = _configurations(snakemake_config)
-        write_atomic(modes_dataset(config, config["designs"], settings.modes_rpm, settings.n_modes), modes_output)
+        modes = modes_dataset(config, config["designs"], settings.modes_rpm, settings.n_modes)
+        write_atomic(modes, modes_output)
         write_atomic(campbell_dataset(config, config["designs"], settings.campbell_rpm, settings.n_modes),
                      campbell_output)
+        if modes.attrs.get("skipped"):
+            print(modes.attrs["skipped"], file=log)
         print(f"wrote {modes_output}, {campbell_output}", file=log)
 
     guarded_job(log_path, work)
@@ -95,8 +103,9 @@ def sweep_job(snakemake_config: dict, design: str, output: str, log_path: str) -
 
     def work(log):
         config, settings = _configurations(snakemake_config)
-        write_atomic(sweep(config, design, settings.sweep_rpm, max_order=settings.sweep_max_order), output)
-        print(f"wrote {output}", file=log)
+        dataset = sweep_dataset(config, design, settings.sweep_rpm, settings.sweep_max_order)
+        write_atomic(dataset, output)
+        print(dataset.attrs.get("skipped") or f"wrote {output}", file=log)
 
     guarded_job(log_path, work)
 

@@ -60,6 +60,11 @@ class Modes:
         return np.flatnonzero((self.frequency_hz >= low_hz) & (self.frequency_hz <= high_hz))
 
 
+class RigidBodyModeError(ValueError):
+    """The linear model has a zero eigenvalue: a motion with no spring to hold it (e.g. an absorber
+    ring on a damper alone), for which natural frequencies and a steady state do not exist."""
+
+
 def state_matrix(model: LinearModel) -> np.ndarray:
     """A = [[0, I], [−M⁻¹K, −M⁻¹C]] (2 n_dof × 2 n_dof) of x = (q, u); entries in 1/s, 1/s²."""
     n = model.n_dof
@@ -71,14 +76,17 @@ def state_matrix(model: LinearModel) -> np.ndarray:
 def eigensystem(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues λ [1/s] and right eigenvectors (columns) of the state matrix.
 
-    Raises ``ValueError`` if the model has a zero eigenvalue (an unconstrained rigid-body
-    motion), for which neither natural frequencies nor a static response exist.
+    Raises :class:`RigidBodyModeError` (a ``ValueError``) if the model has a zero eigenvalue (an
+    unconstrained rigid-body motion), for which neither natural frequencies nor a static response
+    exist; the message names the DOF that moves most in it.
     """
     eigenvalues, vectors = scipy.linalg.eig(state_matrix(model))
     scale = np.max(np.abs(eigenvalues))
-    if np.min(np.abs(eigenvalues)) <= 1e-12 * scale:
-        raise ValueError("model: the state matrix has a zero eigenvalue (a rigid-body motion with no "
-                         "spring to ground); add bearings or a ground stiffness")
+    smallest = int(np.argmin(np.abs(eigenvalues)))
+    if np.abs(eigenvalues[smallest]) <= 1e-12 * scale:
+        dof = model.dof_names[int(np.argmax(np.abs(vectors[: model.n_dof, smallest])))]
+        raise RigidBodyModeError(f"the state matrix has a zero eigenvalue: a rigid-body motion of {dof} with no "
+                                 f"spring to hold it (give it a spring, e.g. a coupling to the shaft or to ground)")
     return eigenvalues, vectors
 
 

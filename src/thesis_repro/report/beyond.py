@@ -34,6 +34,13 @@ def _missing(path: Path) -> Text:
     return text("Not computed yet: {} (run <code>snakemake -j2</code>).", path)
 
 
+def _skipped(data: xr.Dataset | None) -> list[Text]:
+    """The designs an analysis skipped (a rigid-body mode), named, from the dataset's ``skipped``."""
+    if data is None or not data.attrs.get("skipped"):
+        return []
+    return [text("Skipped: {}.", line) for line in str(data.attrs["skipped"]).split("; ")]
+
+
 class Beyond:
     """Builds the section from ``{results}/beyond``."""
 
@@ -68,7 +75,7 @@ class Beyond:
         figure = Figure("beyond-mode-shapes", f"Mode shapes of {self._title(first)}",
                         figures.mode_shapes_plot(data["point"].values, shapes),
                         caption="Displacement part of the four lowest damped modes, largest component 1.")
-        return Section("beyond-modes", "Natural frequencies and mode shapes", [table, figure])
+        return Section("beyond-modes", "Natural frequencies and mode shapes", [table, figure, *_skipped(data)])
 
     def campbell(self) -> Section:
         """The Campbell diagram [Hz against rev/min] with the thesis's and the literature's values, the
@@ -98,7 +105,8 @@ class Beyond:
                          ["design", "order", "mode", "rpm", "Hz", "ζ"], rows,
                          notes=[f"No crossing in {data['rpm'].values[0]:g}–{data['rpm'].values[-1]:g} rev/min: "
                                 f"{', '.join(without) or 'none'}."])
-        return Section("beyond-campbell", "Campbell diagram", [figure, critical, self._resonance_text(data)])
+        return Section("beyond-campbell", "Campbell diagram",
+                       [figure, critical, self._resonance_text(data), *_skipped(data)])
 
     def _resonance_text(self, data: xr.Dataset):
         resonance = self.reference["resonance"]
@@ -123,7 +131,8 @@ class Beyond:
         path = self.directory / "agreement.nc"
         data = _open(path)
         if data is None or data.sizes.get("case", 0) == 0:
-            blocks = [_missing(path)] if data is None else [text("No corrected-fidelity RK4 run to compare.")]
+            blocks = [_missing(path)] if data is None else [text("No corrected-fidelity RK4 run to compare."),
+                                                            *_skipped(data)]
             return Section("beyond-agreement", "RK4 against the exact steady state", blocks)
         rows = []
         worst_all = 0.0
@@ -143,7 +152,7 @@ class Beyond:
             text("Band statistics of the workflow's corrected RK4 runs against the exact periodic steady state "
                  "(thesis_repro.frequency.steady_state), same sample times: {} of {} cases agree within {} in all four "
                  "statistics; the largest difference is {}.", within, data.sizes["case"], f"{AGREEMENT:g}",
-                 f"{worst_all:.1e}"), table])
+                 f"{worst_all:.1e}"), table, *_skipped(data)])
 
     # -- dense sweep ---------------------------------------------------------------------------
 
@@ -152,9 +161,10 @@ class Beyond:
         designs = list(self.config["designs"])
         found = {d: _open(self.directory / "sweep" / f"{d}.nc") for d in designs}
         missing = [d for d, data in found.items() if data is None]
-        found = {d: data for d, data in found.items() if data is not None}
         blocks = [text("Not computed yet: the sweeps of {} (run <code>snakemake -j2</code>).", ", ".join(missing))
                   ] if missing else []
+        blocks += [line for data in found.values() for line in _skipped(data)]
+        found = {d: data for d, data in found.items() if data is not None and not data.attrs.get("skipped")}
         if not found:
             return Section("beyond-sweep", "Dense sweep and order tracking", blocks)
         for point in (19, 10):

@@ -7,11 +7,14 @@
   (:mod:`thesis_repro.frequency.campbell`);
 * :func:`agreement_dataset` — band statistics of the workflow's corrected RK4 runs against
   the exact periodic steady state (:mod:`thesis_repro.frequency.steady_state`);
-* :func:`thesis_repro.frequency.steady_state.sweep` — the dense sweep of one design (written as is);
+* :func:`sweep_dataset` — the dense sweep of one design (:func:`thesis_repro.frequency.steady_state.sweep`);
 * :func:`tuning_dataset` — the tuned absorber of one design for each speed range, with the
   free end's objective and the RK4 check of the winner (:mod:`thesis_repro.frequency.tuning`).
 
-All of it is the corrected fidelity's linear machine (float64, exact time, real moments).
+All of it is the corrected fidelity's linear machine (float64, exact time, real moments). A
+design whose machine has a rigid-body mode (a zero eigenvalue, e.g. an absorber ring on a damper
+alone) has no natural frequencies and no steady state: each analysis leaves it out, names it in
+the dataset's ``skipped`` attribute (:func:`rigid_body_skip`) and goes on with the others.
 """
 
 from __future__ import annotations
@@ -24,8 +27,8 @@ import xarray as xr
 from thesis_repro.config.case import case_config, config_hash
 from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_speeds, engine_orders
 from thesis_repro.frequency.linear import linear_model
-from thesis_repro.frequency.modal import modes
-from thesis_repro.frequency.steady_state import steady_state
+from thesis_repro.frequency.modal import RigidBodyModeError, modes
+from thesis_repro.frequency.steady_state import steady_state, sweep
 from thesis_repro.frequency.tuning import band_energy, speed_grid, tune, verify
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, read_rows
@@ -44,6 +47,15 @@ def _designs(config: dict, designs) -> list[str]:
     return designs
 
 
+def rigid_body_skip(design: str, error: RigidBodyModeError) -> str:
+    """One line naming ``design`` and why the frequency-domain analyses skip it."""
+    return f"design {design}: skipped by the frequency-domain analyses: its linear model ({LINEAR_FIDELITY}) {error}"
+
+
+def _skipped_attrs(skipped: list[str]) -> dict:
+    return {"skipped": "; ".join(skipped)} if skipped else {}
+
+
 def real_shapes(shapes: np.ndarray, n_points: int) -> np.ndarray:
     """Displacement parts (first ``n_points`` rows) of complex mode shapes, each rotated to
     be real at its largest displacement and scaled to 1 there: (n_points, n_modes)."""
@@ -56,13 +68,19 @@ def modes_dataset(config: dict, designs, rpm: float, n_modes: int) -> xr.Dataset
     """Lowest ``n_modes`` damped modes of each design at ``rpm`` [rev/min]: ``frequency_hz``,
     ``natural_frequency_hz`` [Hz], ``damping_ratio`` [-] (design, mode) and ``shape``
     (design, mode, point) [normalised displacement] of the chain points 1…19."""
-    designs = _designs(config, designs)
+    found_modes, skipped = {}, []
+    for design in _designs(config, designs):
+        try:
+            found_modes[design] = modes(linear_model(case_config(config, design, float(rpm), LINEAR_FIDELITY)))
+        except RigidBodyModeError as error:
+            skipped.append(rigid_body_skip(design, error))
+    designs = list(found_modes)
     n_points = int(config["model"]["shaft"]["n_points"])
     values = {name: np.full((len(designs), n_modes), np.nan)
               for name in ("frequency_hz", "natural_frequency_hz", "damping_ratio")}
     shape = np.full((len(designs), n_modes, n_points), np.nan)
     for i, design in enumerate(designs):
-        found = modes(linear_model(case_config(config, design, float(rpm), LINEAR_FIDELITY)))
+        found = found_modes[design]
         count = min(n_modes, found.frequency_hz.size)
         values["frequency_hz"][i, :count] = found.frequency_hz[:count]
         values["natural_frequency_hz"][i, :count] = found.natural_frequency_hz[:count]
@@ -74,20 +92,26 @@ def modes_dataset(config: dict, designs, rpm: float, n_modes: int) -> xr.Dataset
          "shape": (("design", "mode", "point"), shape, {"units": "1", "long_name": "displacement mode shape, "
                                                                                   "largest component 1"})},
         coords={"design": designs, "mode": np.arange(1, n_modes + 1), "point": np.arange(1, n_points + 1)},
-        attrs={"rpm": float(rpm), "fidelity": LINEAR_FIDELITY})
+        attrs={"rpm": float(rpm), "fidelity": LINEAR_FIDELITY, **_skipped_attrs(skipped)})
 
 
 def campbell_dataset(config: dict, designs, rpms, n_modes: int) -> xr.Dataset:
     """Campbell diagram of each design over ``rpms`` [rev/min]: ``frequency_hz``,
     ``damping_ratio`` (design, rpm, mode), the order lines ``order_frequency_hz`` (rpm,
     order), and the critical speeds along ``critical`` (design, order, mode, rpm, Hz, ζ)."""
-    designs = _designs(config, designs)
     rpms = np.asarray(rpms, dtype=np.float64)
     orders = engine_orders(550.0, float(rpms[-1]))
-    tables = [campbell(config, design, rpms, n_modes=n_modes, orders=orders) for design in designs]
-    found = [(design, c) for design in designs
-             for c in critical_speeds(config, design, (float(rpms[0]), float(rpms[-1])), orders=orders,
-                                      n_modes=n_modes)]
+    by_design, found, skipped = {}, [], []
+    for design in _designs(config, designs):
+        try:
+            by_design[design] = campbell(config, design, rpms, n_modes=n_modes, orders=orders)
+            found += [(design, c) for c in critical_speeds(config, design, (float(rpms[0]), float(rpms[-1])),
+                                                           orders=orders, n_modes=n_modes)]
+        except RigidBodyModeError as error:
+            skipped.append(rigid_body_skip(design, error))
+    if not by_design:
+        raise ValueError("; ".join(skipped))
+    designs, tables = list(by_design), list(by_design.values())
     critical = {"critical_design": np.array([d for d, _ in found], dtype=object),
                 **{f"critical_{name}": np.array([getattr(c, name) for _, c in found], dtype=np.float64)
                    for name in ("order", "rpm", "frequency_hz", "damping_ratio")},
@@ -101,7 +125,7 @@ def campbell_dataset(config: dict, designs, rpms, n_modes: int) -> xr.Dataset:
          **{name: (("critical",), values) for name, values in critical.items()}},
         coords={"design": designs, "rpm": ("rpm", rpms, {"units": "rev/min"}), "mode": tables[0]["mode"].values,
                 "order": ("order", orders, {"units": "1"})},
-        attrs={"fidelity": LINEAR_FIDELITY})
+        attrs={"fidelity": LINEAR_FIDELITY, **_skipped_attrs(skipped)})
 
 
 def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
@@ -109,7 +133,7 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
     exact steady state, for every design and workflow speed with an ``ok`` run of the same
     configuration: ``rk4_{stat}``, ``steady_{stat}`` [in] and ``relative_{stat}`` =
     steady / RK4 − 1 along ``case`` (with ``design``, ``rpm``)."""
-    rows = []
+    rows, skipped = [], []
     for design in _designs(config, designs):
         table_path = design_table_paths(Path(results_dir) / "tables" / LINEAR_FIDELITY, design)[0]
         table = read_rows(table_path) if table_path.is_file() else {}
@@ -118,7 +142,11 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
             row = table.get(run_file(LINEAR_FIDELITY, design, rpm))
             if row is None or row["status"] != "ok" or row["config_hash"] != config_hash(case):
                 continue
-            steady = steady_state(case, points=THESIS_POINTS).statistics()
+            try:
+                steady = steady_state(case, points=THESIS_POINTS).statistics()
+            except RigidBodyModeError as error:
+                skipped.append(rigid_body_skip(design, error))
+                break
             rows.append((design, float(rpm), {k: row[k] for k in STATISTIC_FIELDS}, steady))
     data = {"design": (("case",), np.array([r[0] for r in rows], dtype=object)),
             "rpm": (("case",), np.array([r[1] for r in rows]), {"units": "rev/min"})}
@@ -130,7 +158,18 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
         data[f"relative_{name}"] = (("case",), steady / rk4 - 1 if rows else rk4, {"units": "1"})
     return xr.Dataset(data, attrs={"fidelity": LINEAR_FIDELITY,
                                    "comment": "RK4: 150 revolutions from rest, last 4096 samples; steady: exact "
-                                              "periodic solution, same sample times"})
+                                              "periodic solution, same sample times", **_skipped_attrs(skipped)})
+
+
+def sweep_dataset(config: dict, design: str, rpms, max_order: float) -> xr.Dataset:
+    """The dense sweep of ``design`` over ``rpms`` [rev/min]
+    (:func:`thesis_repro.frequency.steady_state.sweep`), or, for a design with a rigid-body
+    mode, a dataset without data whose ``skipped`` attribute says so."""
+    try:
+        return sweep(config, design, rpms, max_order=max_order)
+    except RigidBodyModeError as error:
+        return xr.Dataset(attrs={"design": design, "fidelity": LINEAR_FIDELITY,
+                                 "skipped": rigid_body_skip(design, error)})
 
 
 def tuning_dataset(config: dict, design: str, bounds: dict, ranges, n_speeds: int, max_evaluations: int) -> xr.Dataset:
