@@ -134,3 +134,85 @@ def reference(tmp_path_factory) -> tuple[Path, dict]:
         assert done.returncode == 0, done.stderr[-3000:]
         _REFERENCE["j2"] = (workdir, results(workdir))
     return _REFERENCE["j2"]
+
+
+# --------------------------------------------------------------------------------------------
+# A new user's workflow: their own designs file(s), a small config, the whole workflow to the report
+# --------------------------------------------------------------------------------------------
+
+#: The user's guide, whose code and YAML blocks the user-workflow tests run as written.
+GUIDE = REPO_ROOT / "docs" / "adding-an-absorber.md"
+USER_SPEEDS = (3000, 4500, 6000)
+
+
+def guide_blocks(language: str) -> list[str]:
+    """The fenced ``language`` blocks of docs/adding-an-absorber.md, in order."""
+    import re
+
+    return re.findall(rf"```{language}\n(.*?)```", GUIDE.read_text(), re.S)
+
+
+def write_plugin(root: Path, package: str, source: str, entry_name: str) -> Path:
+    """A plugin distribution in ``root`` (module + ``.dist-info`` with its entry point), to go on
+    PYTHONPATH so that ``importlib.metadata`` finds it as it finds an installed package."""
+    (root / package).mkdir(parents=True, exist_ok=True)
+    (root / package / "__init__.py").write_text(source)
+    info = root / f"{package}-0.1.dist-info"
+    info.mkdir(exist_ok=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {package.replace('_', '-')}\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text(f"[thesis_repro.absorbers]\n{entry_name} = {package}\n")
+    return root
+
+
+def user_config(directory: Path, designs_files: list[Path], designs: list[str], fidelities=FIDELITIES,
+                speeds=USER_SPEEDS) -> Path:
+    """``mine.yaml`` in ``directory``: the user's designs files and designs, short runs (a fidelities
+    file: 90 revolutions, thesis t_skip 0.05 s, the full 4096-sample window that the frequency-domain
+    analyses need) and coarse report grids (a report settings file), its own report file."""
+    directory.mkdir(parents=True, exist_ok=True)
+    fidelities_table = yaml.safe_load((REPO_ROOT / "config" / "fidelities.yaml").read_text())
+    for entry in fidelities_table.values():
+        entry["solver"].update(revolutions=90)
+    fidelities_table["thesis"]["solver"]["t_skip"] = 0.05
+    (directory / "fidelities.yaml").write_text(yaml.safe_dump(fidelities_table))
+    settings = yaml.safe_load((REPO_ROOT / "config" / "report.yaml").read_text())
+    settings["beyond"].update(campbell_rpm=[1500, 6000, 500], sweep_rpm=[1500, 6000, 250], n_modes=4)
+    (directory / "report_settings.yaml").write_text(yaml.safe_dump(settings))
+    config = {"designs_file": [str(p) for p in designs_files], "designs": list(designs), "speeds_rpm": list(speeds),
+              "fidelities": list(fidelities), "fidelities_file": str(directory / "fidelities.yaml"),
+              "report_settings": str(directory / "report_settings.yaml"), "report_file": "reports/mine.html",
+              "results_dir": "results", "cases_per_job": 3}
+    (directory / "mine.yaml").write_text(yaml.safe_dump(config))
+    return directory / "mine.yaml"
+
+
+def run_user_workflow(directory: Path, plugin: Path | None = None) -> subprocess.CompletedProcess:
+    """``snakemake -j2 --configfile mine.yaml`` in ``directory`` (the default target: the report)."""
+    env = environment()
+    if plugin is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(plugin), env.get("PYTHONPATH", "")])
+    return subprocess.run([*SNAKEMAKE, "-s", str(REPO_ROOT / "Snakefile"), "--directory", str(directory), "-j2",
+                           "--configfile", str(directory / "mine.yaml")], capture_output=True, text=True,
+                          timeout=TIMEOUT_S, env=env)
+
+
+_USER: dict[str, tuple[Path, Path, subprocess.CompletedProcess]] = {}
+
+
+def user_workflow(tmp_path_factory) -> tuple[Path, Path, subprocess.CompletedProcess]:
+    """The guide's path, run once per session: its designs file (a flywheel and a roller given by its
+    clearance) and its worked example type installed as a plugin with two designs (the tuned ring of
+    the guide, and the same ring without its spring: a rigid-body mode), beside the free end; both
+    fidelities, three speeds, ``snakemake -j2`` to the report. Returns (directory, plugin, process)."""
+    if "run" not in _USER:
+        directory = tmp_path_factory.mktemp("user")
+        designs = directory / "my_designs.yaml"
+        designs.write_text(guide_blocks("yaml")[0])
+        rings = yaml.safe_load(guide_blocks("yaml")[2])
+        rings["ring_loose"] = {**rings["ring_400"], "title": "Ring on a damper alone", "stiffness": 0.0}
+        (directory / "rings.yaml").write_text(yaml.safe_dump(rings))
+        plugin = write_plugin(directory / "plugin", "tuned_ring_plugin", guide_blocks("python")[0], "tuned_ring")
+        names = [*yaml.safe_load(designs.read_text()), *rings]
+        user_config(directory, [designs, directory / "rings.yaml"], ["free_end", *names])
+        _USER["run"] = (directory, plugin, run_user_workflow(directory, plugin))
+    return _USER["run"]
