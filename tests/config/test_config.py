@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from thesis_repro.config.case import apply_overrides, case_config, config_hash
-from thesis_repro.config.loader import load_config
+from thesis_repro.config.loader import DEFAULT_CONFIG, load_config, load_workflow_config, merge_config, read_yaml
 from thesis_repro.errors import ConfigError
 
 
@@ -135,3 +135,22 @@ def test_bad_overrides(project_config, assignment, fragments):
 def test_bad_case(project_config, design, rpm, fidelity, fragment):
     with pytest.raises(ConfigError, match=fragment):
         case_config(project_config, design, rpm, fidelity)
+
+
+def test_a_users_partial_config_and_designs_file_extend_the_defaults(tmp_path):
+    """A user's file names only what it changes; its designs file adds a design and overrides one,
+    and the shipped designs (and the published runs' designs) stay defined."""
+    (tmp_path / "my_designs.yaml").write_text(yaml.safe_dump({
+        "annulus": {"type": "flywheel", "ODF": 8.0, "IDF": 3.0, "Lf": 1.5},
+        "ideal_10": {"type": "theoretical_damper", "title": "my ideal 10", "bdamp": 12.0}}))
+    user = {"designs_file": str(tmp_path / "my_designs.yaml"), "designs": ["free_end", "annulus"],
+            "speeds_rpm": [3000]}
+    (tmp_path / "mine.yaml").write_text(yaml.safe_dump(user))
+    cli = load_config(tmp_path / "mine.yaml")                     # thesis-repro --config mine.yaml
+    snakemake = load_workflow_config(merge_config(read_yaml(DEFAULT_CONFIG), user))  # snakemake --configfile
+    assert cli == snakemake                                        # one loader: the same configuration
+    table = cli["design_table"]
+    assert table["annulus"]["Lf"] == 1.5 and table["ideal_10"]["bdamp"] == 12.0  # added, overridden
+    assert {"free_end", "ideal_100", "roller_9"} <= set(table)     # the shipped designs stay
+    assert cli["fidelities"] == ["thesis", "corrected"] and cli["model"]["shaft"]["n_points"] == 19
+    assert cli["sources"]["designs"][-1] == str(tmp_path / "my_designs.yaml")

@@ -55,9 +55,9 @@ def test_bad_config_stops_before_any_job(tmp_path, changes, fragment):
 
 
 def test_a_new_design_is_a_config_entry(tmp_path):
-    """A design of an existing type, defined only in a temporary designs file, runs end to end."""
-    designs = yaml.safe_load((REPO_ROOT / "config" / "designs.yaml").read_text())
-    designs["flywheel_light"] = {"type": "flywheel", "title": "Light flywheel", "ODF": 7.0, "IDF": 0.0, "Lf": 1.0}
+    """A design of an existing type, defined only in a user's designs file holding just that design (it
+    adds to the shipped designs, which the published runs still find), runs end to end."""
+    designs = {"flywheel_light": {"type": "flywheel", "title": "Light flywheel", "ODF": 7.0, "IDF": 0.0, "Lf": 1.0}}
     designs_file = tmp_path / "designs.yaml"
     designs_file.write_text(yaml.safe_dump(designs))
     config = small_config(tmp_path, designs=["flywheel_light"], designs_file=str(designs_file))
