@@ -73,6 +73,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     print(f"integrated {len(cases)} case(s) in {time.perf_counter() - start - compile_s:.1f} s "
           f"(+ {compile_s:.1f} s compiling or loading the kernels)", file=log, flush=True)
     written = []
+    noted: set[tuple[str, str, str]] = set()  # each design change is said once per call
     for index, (case, output, result) in enumerate(zip(cases, outputs, results, strict=True), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
         try:
@@ -94,11 +95,17 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
                              time_s=error.time_s, t_skip=case["solver"]["t_skip"], tracking=run.record())
             print(f"{label}: DIVERGED: {error}; no NetCDF written", file=log, flush=True)
             continue
+        for note in result.notes:
+            if (case["design"], case["fidelity"], note) not in noted:
+                noted.add((case["design"], case["fidelity"], note))
+                print(f"note: design {case['design']} ({case['fidelity']} fidelity) does not run as designed: "
+                      f"{note}", file=log, flush=True)
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
                              tracking=run.record())
-        print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step -> {output}"
+        print(f"{label}: {result.n_steps} steps, kernel {result.wall_time_s:.1f} s ({result.us_per_step:.3f} us/step) "
+              f"-> {output}"
               + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
               file=log, flush=True)
         written.append(Path(output))

@@ -26,7 +26,6 @@ from thesis_repro.solver.simulate import simulate as simulate_single
 from thesis_repro.solver.simulate import simulate_many
 
 
-
 @pytest.fixture(scope="module")
 def config():
     return load_config()

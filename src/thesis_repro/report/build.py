@@ -2,7 +2,8 @@
 published values, as one self-contained page (inline SVG, inline CSS; opens offline).
 
 :func:`build_report` gathers the sections (the diff summary, Chapters Two to Four with every
-table and figure, the findings, the corrected physics, the analyses beyond the thesis),
+table and figure, the findings, the corrected physics, the designs against the baseline, the
+analyses beyond the thesis),
 renders them with the jinja2 templates of ``templates/`` and writes the page atomically.
 ``thesis-repro report`` (:func:`command_report`) is its command line.
 """
@@ -21,6 +22,7 @@ from thesis_repro.report.catalogue import FIGURES, TABLES
 from thesis_repro.report.chapter_four import chapter_four, chapter_three
 from thesis_repro.report.chapter_two import chapter_two
 from thesis_repro.report.corrected import Corrected
+from thesis_repro.report.designs_against_baseline import designs_against_baseline
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
 from thesis_repro.report.findings import Findings, tracked_runs
 from thesis_repro.report.footer import collect
@@ -29,10 +31,15 @@ from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import DIFF_JSON, display_path
-from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
+from thesis_repro.studies.settings import load_report_settings
 
-#: Default output of the command line, relative to the repository.
+#: Default output (the config's ``report_file`` unless it names another), relative to the working directory.
 DEFAULT_OUTPUT = Path("reports") / "index.html"
+
+
+def report_file(config: dict) -> Path:
+    """Where the report of a workflow configuration goes: its ``report_file``, else :data:`DEFAULT_OUTPUT`."""
+    return Path(config.get("report_file") or DEFAULT_OUTPUT)
 TEMPLATE = "index.html.j2"
 
 
@@ -146,9 +153,10 @@ def _case_files(results: ResultSet, results_dir: Path) -> list[str]:
 
 
 def build_report(config: dict, results_dir: Path | str, output: Path | str,
-                 settings_file: Path | str = REPORT_SETTINGS_FILE) -> Path:
+                 settings_file: Path | str | None = None) -> Path:
     """Build the report from the results in ``results_dir`` for the loaded workflow
-    ``config`` and write it to ``output`` (atomically). Raises
+    ``config`` and write it to ``output`` (atomically); ``settings_file`` defaults to the
+    config's ``report_settings`` (:func:`~thesis_repro.studies.settings.report_settings_file`). Raises
     :class:`~thesis_repro.errors.ConfigError` if the results directory has no computed
     tables or a configuration is invalid."""
     results_dir = Path(results_dir)
@@ -167,6 +175,7 @@ def build_report(config: dict, results_dir: Path | str, output: Path | str,
         chapter_four(diff, results, settings.reference),
         Findings(config, settings, diff, results, tracked_runs(results_dir)).section(),
         Corrected(results).section(),
+        designs_against_baseline(results),
         Beyond(results, settings.reference).section(list(settings.tuning_designs), settings.tuned_designs(config)),
     ]
     provenance = collect(config, results_dir, _case_files(results, results_dir))

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from thesis_repro.model.absorbers.base import Assembly
 from thesis_repro.solver import kernel
 from thesis_repro.solver.inputs import KernelInputs, kernel_inputs, trajectory_key
 from thesis_repro.solver.result import SimulationResult
@@ -62,7 +63,7 @@ class Lane:
     """One trajectory: its inputs (of the first case) and the (case index, window) pairs it fills."""
 
     inputs: KernelInputs
-    extra_dof_names: tuple
+    assembly: Assembly
     initial: object
     members: list
 
@@ -126,7 +127,7 @@ def plan(cases, initial_positions=None, *, lanes=None, mix="pad", division="exac
             raise ValueError(f"initial_positions: expected {item.n_dof} values (one per DOF), got shape {start.shape}")
         key = (trajectory_key(item.case), None if start is None else tuple(start.tolist()))
         if key not in trajectories:
-            trajectories[key] = Lane(item, assembly.extra_dof_names, start, [])
+            trajectories[key] = Lane(item, assembly, start, [])
         trajectories[key].members.append(index)
     groups = OrderedDict()
     for lane in trajectories.values():
@@ -233,11 +234,12 @@ def run_batch(batch: Batch, inputs) -> list:
         result = SimulationResult(
             positions=out_positions[row:row + rec, :n_dof].copy(), listing_time=out_time[row:row + rec].copy(),
             step=out_step[row:row + rec].copy(), n_points=item.n_points,
-            extra_dof_names=batch.lanes[window.lane].extra_dof_names,
+            extra_dof_names=batch.lanes[window.lane].assembly.extra_dof_names,
             status={kernel.STATUS_OK: "ok", kernel.STATUS_WINDOW_INCOMPLETE: "window_incomplete",
                     kernel.STATUS_DIVERGED: "diverged"}[code],
             n_steps=int(steps[k]), wall_time_s=wall * int(steps[k]) / max(int(batch_steps), 1), dt=dt,
-            final_positions=out_q[k, :n_dof].copy(), final_rates=out_u[k, :n_dof].copy())
+            final_positions=out_q[k, :n_dof].copy(), final_rates=out_u[k, :n_dof].copy(),
+            effective=dict(batch.lanes[window.lane].assembly.effective), notes=batch.lanes[window.lane].assembly.notes)
         results.append((member, result))
         row += window.n_samples
     return results

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -25,6 +25,9 @@ class SimulationResult:
         wall_time_s: kernel wall time [s] (compilation excluded), this case's share of its batch.
         dt: the RK4 step [s].
         final_positions, final_rates: the state when the case's window finished (working dtype).
+        effective: values the absorber ran with in place of the design's own (a switch changed
+            them), ``name -> value`` (:class:`~thesis_repro.model.absorbers.base.Assembly`).
+        notes: one line per such change.
     """
 
     positions: np.ndarray
@@ -38,6 +41,8 @@ class SimulationResult:
     dt: float
     final_positions: np.ndarray | None = None
     final_rates: np.ndarray | None = None
+    effective: dict = field(default_factory=dict)
+    notes: tuple = ()
 
     @property
     def true_time(self) -> np.ndarray:
