@@ -130,8 +130,10 @@ def test_simulate_takes_several_speeds_and_stats_several_files(tmp_path, capsys)
     the kernel time is reported apart from the compile (or cache load) time."""
     pattern = tmp_path / "free_end_{rpm}.nc"
     assert main(["simulate", "free_end", "--rpm", "6000", "5500", "--set", "n_samples=64", "-o", str(pattern)]) == 0
-    progress = [line for line in capsys.readouterr().err.splitlines() if "steps, kernel" in line]
-    assert len(progress) == 2 and all("compile or cache load" in line for line in progress)
+    err = capsys.readouterr().err.splitlines()
+    progress = [line for line in err if "steps, kernel" in line]
+    assert len(progress) == 2 and all("us/step" in line for line in progress)
+    assert any("compiling or loading the kernels" in line for line in err)  # reported apart, once per batch
     files = [tmp_path / "free_end_6000.nc", tmp_path / "free_end_5500.nc"]
     for path, rpm in zip(files, (6000, 5500)):
         with xr.open_dataset(path) as ds:
