@@ -25,6 +25,7 @@ from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.studies.ablation import run_ablation_cases, write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset, tuning_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
+from thesis_repro.studies.forensics import load_spaces, run_forensic_cases, write_forensics
 from thesis_repro.studies.settings import load_report_settings
 
 
@@ -50,6 +51,26 @@ def ablation_diff_job(snakemake_config: dict, switch: str, results_dir: str, log
     def work(log):
         config, settings = _configurations(snakemake_config)
         print(f"wrote {write_ablation_diff(config, settings, switch, results_dir)}", file=log)
+
+    guarded_job(log_path, work)
+
+
+def forensics_cases_job(snakemake_config: dict, results_dir: str, paths: list[str], log_path: str) -> None:
+    """Simulate some cases of the forensic search (``{results}/forensics/runs/…``; issue 16)."""
+
+    def work(log):
+        config = load_workflow_config(snakemake_config)
+        run_forensic_cases(config, load_spaces(config), results_dir, paths, log=log)
+
+    guarded_job(log_path, work)
+
+
+def forensics_rank_job(snakemake_config: dict, results_dir: str, log_path: str) -> None:
+    """Rank the forensic candidates: ``{results}/forensics/{block}.csv`` and ``summary.json``."""
+
+    def work(log):
+        config = load_workflow_config(snakemake_config)
+        print(f"wrote {write_forensics(config, load_spaces(config), results_dir, log=log)}", file=log)
 
     guarded_job(log_path, work)
 

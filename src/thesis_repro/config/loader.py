@@ -16,6 +16,8 @@ the entry and the field.
 
 from __future__ import annotations
 
+import copy
+import functools
 import importlib.resources
 import math
 from pathlib import Path
@@ -58,9 +60,16 @@ def absorber_switches() -> dict:
     return switches
 
 
+@functools.lru_cache(maxsize=None)
+def _schema_file(name: str) -> object:
+    """The parsed schema file ``{name}.schema.yaml`` (read once per process: parsing the YAML
+    took 50 ms per case validation; callers get a deep copy, see :func:`_schema`)."""
+    return read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
+
+
 def fidelity_schema() -> dict:
     """The fidelities schema with the absorber types' switches added to its switch section."""
-    schema = read_yaml(SCHEMA_DIR / "fidelities.schema.yaml")
+    schema = copy.deepcopy(_schema_file("fidelities"))
     section = schema["additionalProperties"]["properties"]["switches"]
     for name, switch in absorber_switches().items():
         section["properties"][name] = switch.schema()
@@ -69,7 +78,7 @@ def fidelity_schema() -> dict:
 
 
 def _schema(name: str) -> dict:
-    return fidelity_schema() if name == "fidelities" else read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
+    return fidelity_schema() if name == "fidelities" else copy.deepcopy(_schema_file(name))
 
 
 def with_absorber_switch_defaults(fidelities: object) -> object:

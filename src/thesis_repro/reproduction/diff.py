@@ -53,6 +53,7 @@ __all__ = [
     "CellDiff",
     "Comparison",
     "Diff",
+    "compare_cells",
     "compute_diff",
     "read_diff",
     "write_diff_reports",
@@ -438,18 +439,28 @@ def compute_diff(config: dict, results_dir: Path | str, runs_file: Path | str = 
         raise ConfigError(f"no computed tables in {results_dir / 'tables' / plan.fidelity}: run `snakemake -j2` "
                           f"first (or pass --results DIR)")
     selected = set(tables or STATISTICS_TABLES)
-    cells = []
     try:
-        for cell in load_published():
-            if cell.table not in selected:
-                continue
+        published = [cell for cell in load_published() if cell.table in selected]
+    except PublishedTableError as error:
+        raise ConfigError(str(error)) from None
+    return Diff(compare_cells(plan, results, published, tolerance), float(tolerance), plan, str(results_dir))
+
+
+def compare_cells(plan: RunPlan, results: ResultSet, cells: list[PublishedCell],
+                  tolerance: float = DEFAULT_TOLERANCE) -> list[CellDiff]:
+    """Both comparisons of each published cell of ``cells`` (the diff of :func:`compute_diff`,
+    for a caller that holds its own plan and results, e.g. the forensic search ranking many
+    candidate plans over one :class:`ResultSet`). ``tolerance`` is relative (dimensionless)."""
+    compared = []
+    try:
+        for cell in cells:
             flag = cell_flag(cell)
             table = plan.tables.get(cell.table)
-            cells.append(CellDiff(cell, table.run_for(cell.design, cell.point) if table else None, flag,
-                                  *(_compare(plan, results, cell, kind, flag, tolerance) for kind in KINDS)))
+            compared.append(CellDiff(cell, table.run_for(cell.design, cell.point) if table else None, flag,
+                                     *(_compare(plan, results, cell, kind, flag, tolerance) for kind in KINDS)))
     except (PublishedTableError, StatisticsError) as error:
         raise ConfigError(str(error)) from None
-    return Diff(cells, float(tolerance), plan, str(results_dir))
+    return compared
 
 
 def read_diff(path: Path | str, plan: RunPlan) -> Diff:

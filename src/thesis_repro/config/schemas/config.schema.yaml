@@ -29,6 +29,7 @@ properties:
     uniqueItems: true
     items: {type: string}
   results_dir: {type: string}
+  forensics_spaces: {type: string}   # directory of forensic search spaces (default: the shipped config/forensics)
   cases_per_job:
     type: integer
     minimum: 1

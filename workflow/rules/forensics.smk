@@ -1,0 +1,56 @@
+# The forensic search of issue 16 (thesis_repro.studies.forensics): every declared candidate of
+# config/forensics/*.yaml at every unexplained speed of its block, simulated as ordinary cases
+# (tracked, NetCDF, run record) to results/forensics/runs/..., then ranked against the block's
+# published cells with the diff's measure: results/forensics/{block}.csv and summary.json.
+# Not part of the default target (about 2200 cases): `snakemake -j2 forensics`.
+from thesis_repro.studies.forensics import baseline_files, case_jobs, load_spaces, output_files
+
+try:
+    FORENSIC_SPACES = load_spaces(SETTINGS, runs=list(RUN_PLAN.titles))
+    FORENSIC_JOBS = case_jobs(FORENSIC_SPACES, RUN_PLAN.fidelity, baseline_files(SETTINGS, FORENSIC_SPACES))
+except ConfigError as error:
+    sys.exit(f"thesis-repro: forensic search configuration error: {error}")
+
+FORENSICS_OUTPUTS = [f"{RESULTS}/forensics/{name}" for name in output_files(FORENSIC_SPACES)]
+
+
+def forensic_records(paths):
+    """The run records ({rpm}.json) of forensic case files (relative to results/forensics)."""
+    return [str(record_path(f"{RESULTS}/forensics/{path}")) for path in paths]
+
+
+# One job per group of whole trajectories (a candidate's window-only variants at one speed stay
+# together, for the batched kernel); params name the cases so that a changed space reruns them.
+for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
+
+    rule:
+        name:
+            f"forensics_cases_{forensic_index}"
+        output:
+            forensic_records(forensic_paths),
+        params:
+            paths=list(forensic_paths),
+            results=RESULTS,
+        log:
+            f"{RESULTS}/logs/forensics/cases{forensic_index}.log",
+        script:
+            "../scripts/forensics_cases.py"
+
+
+rule forensics_rank:
+    input:
+        [r for paths in FORENSIC_JOBS for r in forensic_records(paths)],
+        RUN_PLAN.source,
+    output:
+        FORENSICS_OUTPUTS,
+    params:
+        results=RESULTS,
+    log:
+        f"{RESULTS}/logs/forensics/rank.log",
+    script:
+        "../scripts/forensics_rank.py"
+
+
+rule forensics:
+    input:
+        FORENSICS_OUTPUTS,
