@@ -142,6 +142,8 @@ rule report:
         BEYOND_OUTPUTS,
         REPORT_SETTINGS_FILE,
         template_files(),
+        # the forensic search's findings when it has been run (`snakemake forensics`, not a default target)
+        lambda wildcards: [p for p in FORENSICS_OUTPUTS if Path(p).is_file()],
     output:
         REPORT_OUTPUT,
     params:

@@ -24,6 +24,7 @@ from thesis_repro.report.corrected import Corrected
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
 from thesis_repro.report.findings import Findings, tracked_runs
 from thesis_repro.report.footer import collect
+from thesis_repro.report.forensics import forensics_section
 from thesis_repro.reproduction.diff import Diff, percent, read_diff
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
@@ -166,6 +167,7 @@ def build_report(config: dict, results_dir: Path | str, output: Path | str,
         chapter_three(),
         chapter_four(diff, results, settings.reference),
         Findings(config, settings, diff, results, tracked_runs(results_dir)).section(),
+        forensics_section(results_dir),
         Corrected(results).section(),
         Beyond(results, settings.reference).section(list(settings.tuning_designs), settings.tuned_designs(config)),
     ]
