@@ -25,7 +25,7 @@ from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.studies.ablation import run_ablation_cases, write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset, tuning_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
-from thesis_repro.studies.forensics import load_spaces, run_forensic_cases, write_forensics
+from thesis_repro.studies.forensics import forensics_directory, load_spaces, run_forensic_cases, write_forensics
 from thesis_repro.studies.settings import load_report_settings
 
 
@@ -55,11 +55,14 @@ def ablation_diff_job(snakemake_config: dict, switch: str, results_dir: str, log
     guarded_job(log_path, work)
 
 
-def forensics_cases_job(snakemake_config: dict, results_dir: str, paths: list[str], log_path: str) -> None:
-    """Simulate some cases of the forensic search (``{results}/forensics/runs/…``; issue 16)."""
+def forensics_cases_job(snakemake_config: dict, results_dir: str, records: list[str], log_path: str) -> None:
+    """Simulate the cases of the forensic search whose run records are ``records``
+    (``{results}/forensics/runs/…/{rpm}.json``, the NetCDF files beside them; issue 16)."""
 
     def work(log):
         config = load_workflow_config(snakemake_config)
+        root = forensics_directory(results_dir)
+        paths = [str(netcdf_path(Path(r).relative_to(root))) for r in records]
         run_forensic_cases(config, load_spaces(config), results_dir, paths, log=log)
 
     guarded_job(log_path, work)

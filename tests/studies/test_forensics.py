@@ -10,6 +10,7 @@ import textwrap
 import pytest
 
 from thesis_repro.errors import ConfigError
+from thesis_repro.report.forensics import forensics_section
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.studies.forensics import (
     FORENSICS_DIR,
@@ -121,6 +122,16 @@ def test_diverged_candidates_are_recorded_and_ranked_last(project_config, tmp_pa
     assert entry["cells"] > 4
     baseline = tmp_path / "forensics" / "runs" / "thesis" / "free_end" / "as_run" / "4500.json"
     assert json.loads(baseline.read_text())["status"] == "ok"
+    # the report's findings read these files: one subsection per block, a plain statement
+    section = forensics_section(tmp_path)
+    (block,) = section.subsections
+    statement = " ".join(b.html for b in block.blocks if hasattr(b, "html"))
+    assert "Not found" in statement and "4 candidates" in statement
+
+
+def test_report_says_not_run_without_the_search(tmp_path):
+    section = forensics_section(tmp_path)
+    assert not section.subsections and "Not run" in section.blocks[0].html
 
 
 def test_not_run_candidates_are_counted(project_config, tmp_path):

@@ -20,7 +20,8 @@ def forensic_records(paths):
 
 
 # One job per group of whole trajectories (a candidate's window-only variants at one speed stay
-# together, for the batched kernel); params name the cases so that a changed space reruns them.
+# together, for the batched kernel). A case file's name is its candidate's id (a hash of its
+# overrides): a changed candidate is a new file, and regrouping the jobs reruns nothing.
 for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
 
     rule:
@@ -29,7 +30,6 @@ for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
         output:
             forensic_records(forensic_paths),
         params:
-            paths=list(forensic_paths),
             results=RESULTS,
         log:
             f"{RESULTS}/logs/forensics/cases{forensic_index}.log",

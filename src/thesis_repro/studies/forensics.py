@@ -104,6 +104,8 @@ class Candidate:
     settings: tuple[tuple[str, object], ...]
     window: tuple[tuple[str, object], ...]
     entry: str
+    #: the settings that differ from the design's configured values (what the trajectory depends on)
+    changes: tuple[tuple[str, object], ...] | None = None
 
     @property
     def overrides(self) -> tuple[str, ...]:
@@ -117,8 +119,10 @@ class Candidate:
 
     @property
     def trajectory(self) -> str:
-        """``t`` + 10 hex digits of the design and the settings: equal for window-only variants."""
-        return "t" + _digest([self.design, sorted(f"{k}={_text(v)}" for k, v in self.settings)])
+        """``t`` + 10 hex digits of the design and the settings that change it: equal for
+        window-only variants (and for a setting spelled out at its configured value)."""
+        changes = self.settings if self.changes is None else self.changes
+        return "t" + _digest([self.design, sorted(f"{k}={_text(v)}" for k, v in changes)])
 
     @property
     def label(self) -> str:
@@ -281,11 +285,21 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
         raise ConfigError(f"{source}: candidates: must be a non-empty list of entries")
     allowed = set(override_keys(case_config(config, design, resolved[0], fidelity))) - {"rpm", *WINDOW_KEYS}
     windows = _windows(document["windows"], f"{source}: windows")
+    base = case_config(config, design, resolved[0], fidelity)
+    paths = override_keys(base)
+
+    def configured(key):
+        value = base
+        for part in paths[key]:
+            value = value[part]
+        return value
+
     candidates: list[Candidate] = []
     seen: dict[str, str] = {}
     for index, entry in enumerate(entries):
         where = f"{source}: candidates[{index}]"
         for candidate in _entry_candidates(entry, where, design, windows, allowed):
+            candidate = replace(candidate, changes=tuple((k, v) for k, v in candidate.settings if configured(k) != v))
             if candidate.id in seen:
                 raise ConfigError(f"{where}: candidate {candidate.label!r} is declared twice (also in {seen[candidate.id]})")
             seen[candidate.id] = where

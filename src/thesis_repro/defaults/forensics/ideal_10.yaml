@@ -61,3 +61,11 @@ candidates:
     # 4096 samples (instead of the first after the skip) depends on it. Its own trajectory.
     windows:
       - {window: before_end}
+  - name: a later, steady-state window
+    set:
+      bdamp: [10.0, 100.0]
+    # Chapter Four: the 4096 points "were taken from the steady state crankshaft vibration". At
+    # the low speeds the run to T9 = 150 revolutions is long (6 s at 1500 rev/min), so a later
+    # skip fits; 1.5 s is the latest that fits before T9 at 3500 rev/min (2.57 s).
+    windows:
+      - {t_skip: 1.5}
