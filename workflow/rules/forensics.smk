@@ -3,6 +3,8 @@
 # (tracked, NetCDF, run record) to results/forensics/runs/..., then ranked against the block's
 # published cells with the diff's measure: results/forensics/{block}.csv and summary.json.
 # Not part of the default target (about 2200 cases): `snakemake -j2 forensics`.
+import hashlib
+
 from thesis_repro.studies.forensics import baseline_files, case_jobs, load_spaces, output_files
 
 try:
@@ -12,6 +14,13 @@ except ConfigError as error:
     sys.exit(f"thesis-repro: forensic search configuration error: {error}")
 
 FORENSICS_OUTPUTS = [f"{RESULTS}/forensics/{name}" for name in output_files(FORENSIC_SPACES)]
+
+
+def forensics_fingerprint():
+    """SHA-256 of results/forensics/summary.json, or "not run": the report rule's param, so that
+    the report is rebuilt when the search's findings change without depending on the search."""
+    summary = Path(f"{RESULTS}/forensics/summary.json")
+    return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
 
 
 def forensic_records(paths):

@@ -142,13 +142,14 @@ rule report:
         BEYOND_OUTPUTS,
         REPORT_SETTINGS_FILE,
         template_files(),
-        # the forensic search's findings when it has been run (`snakemake forensics`, not a default target)
-        lambda wildcards: [p for p in FORENSICS_OUTPUTS if Path(p).is_file()],
     output:
         REPORT_OUTPUT,
     params:
         results=RESULTS,
         designs=SETTINGS["designs"],
+        # the forensic search's findings when it has been run (`snakemake forensics`): a param,
+        # not an input, so that the default target never schedules the search (forensics.smk)
+        forensics=lambda wildcards: forensics_fingerprint(),
     log:
         f"{RESULTS}/logs/report.log",
     script:
