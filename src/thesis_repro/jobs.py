@@ -30,6 +30,7 @@ from thesis_repro.studies.beyond_thesis import (
     tuning_dataset,
 )
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
+from thesis_repro.studies.forensics import forensics_directory, load_spaces, run_forensic_cases, write_forensics
 from thesis_repro.studies.settings import load_report_settings
 
 
@@ -61,6 +62,29 @@ def ablation_diff_job(snakemake_config: dict, switch: str, results_dir: str, log
     def work(log):
         config, settings = _configurations(snakemake_config)
         print(f"wrote {write_ablation_diff(config, settings, switch, results_dir)}", file=log)
+
+    guarded_job(log_path, work)
+
+
+def forensics_cases_job(snakemake_config: dict, results_dir: str, records: list[str], log_path: str) -> None:
+    """Simulate the cases of the forensic search whose run records are ``records``
+    (``{results}/forensics/runs/…/{rpm}.json``, the NetCDF files beside them; issue 16)."""
+
+    def work(log):
+        config = load_workflow_config(snakemake_config)
+        root = forensics_directory(results_dir)
+        paths = [str(netcdf_path(Path(r).relative_to(root))) for r in records]
+        run_forensic_cases(config, load_spaces(config), results_dir, paths, log=log)
+
+    guarded_job(log_path, work)
+
+
+def forensics_rank_job(snakemake_config: dict, results_dir: str, log_path: str) -> None:
+    """Rank the forensic candidates: ``{results}/forensics/{block}.csv`` and ``summary.json``."""
+
+    def work(log):
+        config = load_workflow_config(snakemake_config)
+        print(f"wrote {write_forensics(config, load_spaces(config), results_dir, log=log)}", file=log)
 
     guarded_job(log_path, work)
 

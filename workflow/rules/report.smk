@@ -140,6 +140,9 @@ rule report:
         REPORT_OUTPUT,
     params:
         designs=SETTINGS["designs"],
+        # the forensic search's findings when it has been run (`snakemake forensics`): a param,
+        # not an input, so that the default target never schedules the search (forensics.smk)
+        forensics=lambda wildcards: forensics_fingerprint(),
     log:
         f"{RESULTS}/logs/report.log",
     script:

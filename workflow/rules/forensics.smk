@@ -1,0 +1,65 @@
+# The forensic search of issue 16 (thesis_repro.studies.forensics): every declared candidate of
+# config/forensics/*.yaml at every unexplained speed of its block, simulated as ordinary cases
+# (tracked, NetCDF, run record) to results/forensics/runs/..., then ranked against the block's
+# published cells with the diff's measure: results/forensics/{block}.csv and summary.json.
+# Not part of the default target (about 2200 cases): `snakemake -j2 forensics`.
+import hashlib
+
+from thesis_repro.studies.forensics import baseline_files, case_jobs, load_spaces, output_files
+
+try:
+    FORENSIC_SPACES = load_spaces(SETTINGS, runs=list(RUN_PLAN.titles))
+    FORENSIC_JOBS = case_jobs(FORENSIC_SPACES, RUN_PLAN.fidelity, baseline_files(SETTINGS, FORENSIC_SPACES))
+except ConfigError as error:
+    sys.exit(f"thesis-repro: forensic search configuration error: {error}")
+
+FORENSICS_OUTPUTS = [f"{RESULTS}/forensics/{name}" for name in output_files(FORENSIC_SPACES)]
+
+
+def forensics_fingerprint():
+    """SHA-256 of results/forensics/summary.json, or "not run": the report rule's param, so that
+    the report is rebuilt when the search's findings change without depending on the search."""
+    summary = Path(f"{RESULTS}/forensics/summary.json")
+    return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
+
+
+def forensic_records(paths):
+    """The run records ({rpm}.json) of forensic case files (relative to results/forensics)."""
+    return [str(record_path(f"{RESULTS}/forensics/{path}")) for path in paths]
+
+
+# One job per group of whole trajectories (a candidate's window-only variants at one speed stay
+# together, for the batched kernel). A case file's name is its candidate's id (a hash of its
+# overrides): a changed candidate is a new file, and regrouping the jobs reruns nothing.
+for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
+
+    rule:
+        name:
+            f"forensics_cases_{forensic_index}"
+        output:
+            forensic_records(forensic_paths),
+        params:
+            results=RESULTS,
+        log:
+            f"{RESULTS}/logs/forensics/cases{forensic_index}.log",
+        script:
+            "../scripts/forensics_cases.py"
+
+
+rule forensics_rank:
+    input:
+        [r for paths in FORENSIC_JOBS for r in forensic_records(paths)],
+        RUN_PLAN.source,
+    output:
+        FORENSICS_OUTPUTS,
+    params:
+        results=RESULTS,
+    log:
+        f"{RESULTS}/logs/forensics/rank.log",
+    script:
+        "../scripts/forensics_rank.py"
+
+
+rule forensics:
+    input:
+        FORENSICS_OUTPUTS,
