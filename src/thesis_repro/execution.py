@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.errors import DivergenceError
 from thesis_repro.solver.inputs import window_steps
-from thesis_repro.solver.simulate import simulate
+from thesis_repro.solver.simulate import SimulationResult, simulate
 from thesis_repro.storage.layout import record_path, rpm_label
-from thesis_repro.storage.netcdf import result_dataset, write_atomic
+from thesis_repro.storage.netcdf import diverged_dataset, result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
 from thesis_repro.storage.tracking import check_analysis_settings, track
 
@@ -27,8 +28,26 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
     return cases
 
 
+def solve_cases(cases: list[dict]) -> Iterator[SimulationResult | DivergenceError]:
+    """The solver's outcome for each of ``cases``, in order: a
+    :class:`~thesis_repro.solver.simulate.SimulationResult`, or the
+    :class:`~thesis_repro.errors.DivergenceError` of a case that diverged (a result, not a failure).
+
+    This is the one place where the cases of a job meet the solver: today it integrates them
+    one by one (:func:`thesis_repro.solver.simulate.simulate`, lazily, so that each case's
+    tracking times its own integration); the lane-batched solver, which integrates the cases of
+    one fidelity and speed together, takes its place with one call for all of them.
+    """
+    for case in cases:
+        try:
+            yield simulate(case)
+        except DivergenceError as error:
+            yield error
+
+
 def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False) -> list[Path]:
-    """Simulate each case and write it atomically to the matching output path.
+    """Simulate ``cases`` (all cases of one job, handed to :func:`solve_cases` at once) and write
+    each atomically to the matching output path.
 
     Prints one progress line per case to ``log`` (default: the current ``sys.stderr``).
     With a tracking ``store`` (:class:`thesis_repro.storage.tracking.Store`, e.g. the one
@@ -40,12 +59,14 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     (the workflow) every case also gets its run record ``{rpm}.json``
     (:func:`thesis_repro.storage.run_records.write_run_record`) carrying its tracked run
     (``tracking``, loaded into the store by the head node:
-    :mod:`thesis_repro.storage.tracking.records`); a diverged case gets only the record, with
-    the error, and the remaining cases still run. Returns the NetCDF files written.
+    :mod:`thesis_repro.storage.tracking.records`); a diverged case gets a status-only case
+    file (:func:`thesis_repro.storage.netcdf.diverged_dataset`) and its record, with the error,
+    and the remaining cases still run. Returns the case files written.
     """
     if len(cases) != len(outputs):
         raise ValueError(f"{len(cases)} cases but {len(outputs)} output paths")
     log = sys.stderr if log is None else log
+    outcomes = solve_cases(cases)
     written = []
     for index, (case, output) in enumerate(zip(cases, outputs), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
@@ -53,7 +74,9 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         start = time.perf_counter()
         try:
             with track(store, case, output) as run:
-                result = simulate(case)
+                result = next(outcomes)
+                if isinstance(result, DivergenceError):
+                    raise result
                 dataset = result_dataset(result, case)
                 run.measured(result, dataset)
                 write_atomic(dataset, output)
@@ -61,9 +84,12 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         except DivergenceError as error:
             if not records:
                 raise
-            write_run_record(record_path(output), case, "diverged", error=str(error), step=error.step,
-                             time_s=error.time_s, t_skip=case["solver"]["t_skip"], tracking=run.record())
-            print(f"{label}: DIVERGED: {error}; no NetCDF written", file=log, flush=True)
+            write_atomic(diverged_dataset(case, error), output)
+            write_run_record(record_path(output), case, "diverged", netcdf=Path(output).name, error=str(error),
+                             step=error.step, time_s=error.time_s, t_skip=case["solver"]["t_skip"],
+                             tracking=run.record())
+            print(f"{label}: DIVERGED: {error}; status-only case file written", file=log, flush=True)
+            written.append(Path(output))
             continue
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
@@ -75,9 +101,3 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
               file=log, flush=True)
         written.append(Path(output))
     return written
-
-
-
-
-
-

@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import json
+import math
 import re
 
 import pytest
+import xarray as xr
 
 import helpers.workflow as wf
 from thesis_repro.cli.main import EXIT_DIVERGED, main
-from thesis_repro.errors import DivergenceError
+from thesis_repro.errors import DivergenceError, StatisticsError
 from thesis_repro.execution import run_cases
+from thesis_repro.reproduction.band_tables import run_statistics
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.solver.simulate import simulate
@@ -85,16 +88,21 @@ def test_other_failures_are_tracked_as_failed(tmp_path, make_case, monkeypatch):
 @pytest.mark.slow
 def test_diverging_cases_are_recorded_and_the_workflow_goes_on(tmp_path):
     """A diverged case is a result (the printed elastomer program diverges): it gets a run
-    record with the step and time, no NetCDF, a 'diverged' row in the store, and the
-    workflow still finishes."""
+    record with the step and time, a status-only case file (no data variables) that the
+    statistics read as diverged, a 'diverged' row in the store, and the workflow still finishes."""
     wf.small_config(tmp_path, solver_changes={"amplitude_limit": 1e-3})
     done = wf.run(tmp_path, "-j2")
     assert done.returncode == 0, done.stderr[-3000:]
-    assert not list(tmp_path.rglob("*.nc"))
-    for record_file in wf.RECORDS:
+    assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("runs/**/*.nc")) == sorted(wf.TARGETS)
+    for record_file, case_file in zip(wf.RECORDS, wf.TARGETS):
         record = json.loads((tmp_path / record_file).read_text())
         assert record["status"] == "diverged" and record["step"] > 0
         assert STEP_AND_TIME.search(record["error"]), record
+        with xr.open_dataset(tmp_path / case_file) as status_file:
+            assert not status_file.data_vars and status_file.attrs["status"] == "diverged"
+            assert status_file.attrs["error"] == record["error"] and status_file.attrs["diverged_step"] == record["step"]
+        statistics = run_statistics(tmp_path / case_file)
+        assert statistics.status == "diverged" and all(math.isnan(v) for v in statistics.statistics.values())
     for fidelity in wf.FIDELITIES:
         log = (tmp_path / "results" / "logs" / "simulate" / fidelity / wf.DESIGN / "chunk0.log").read_text()
         assert "DIVERGED" in log and STEP_AND_TIME.search(log), log
@@ -108,20 +116,20 @@ def test_diverging_cases_are_recorded_and_the_workflow_goes_on(tmp_path):
 
 
 def test_a_diverged_case_gives_a_table_row_without_statistics(tmp_path, make_case):
-    import math
-
-    from thesis_repro.reproduction.band_tables import run_statistics
-    from thesis_repro.storage.layout import record_path
-    from thesis_repro.storage.run_records import write_run_record
-
+    """The workflow's diverged case (printed elastomer program) writes a status-only case file
+    that the statistics read as a row without numbers; without that file the case is missing
+    (negative control: the run record alone is not a result file)."""
     case = make_case("elastomer_1", 3000, "thesis")
     netcdf = tmp_path / "runs" / "thesis" / "elastomer_1" / "3000.nc"
-    write_run_record(record_path(netcdf), case, "diverged", error="diverged at step 4", step=4, time_s=4e-6,
-                     t_skip=0.7)
+    assert run_cases([case], [netcdf], records=True) == [netcdf]
     row = run_statistics(netcdf, file="runs/thesis/elastomer_1/3000.nc")
-    assert row.status == "diverged" and row.design == "elastomer_1" and row.rpm == 3000
+    assert row.status == "diverged" and row.design == "elastomer_1" and row.rpm == 3000 and row.t_skip == 0.7
     assert all(math.isnan(v) for v in row.statistics.values())
     assert row.peaks == ()
+
+    netcdf.unlink()
+    with pytest.raises(StatisticsError, match="no such file"):
+        run_statistics(netcdf)
 
 
 def test_the_diff_shows_our_divergence_beside_an_unreproducible_block(tmp_path, make_case, project_config):

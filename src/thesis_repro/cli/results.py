@@ -7,6 +7,8 @@ import json
 import math
 from pathlib import Path
 
+import xarray as xr
+
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, StatisticsError
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, run_statistics
@@ -34,6 +36,8 @@ def command_stats(args: argparse.Namespace) -> int:
         stats = run_statistics(args.file)
     except StatisticsError as error:
         raise ConfigError(str(error)) from None
+    if stats.status == "diverged":
+        raise ConfigError(f"{args.file}: the case diverged ({_diverged_error(args.file)}); no statistics")
     if stats.status != "ok":
         raise ConfigError(f"{args.file}: the run's window did not fill (status {stats.status}); "
                           f"no statistics")
@@ -48,6 +52,12 @@ def command_stats(args: argparse.Namespace) -> int:
             kind, point = name.split("_")
             print(f"  {kind} {point:>2}th  {stats.statistics[name]:.6f} in")
     return 0
+
+
+def _diverged_error(path) -> str:
+    """The error a diverged case's status-only file records."""
+    with xr.open_dataset(path) as dataset:
+        return str(dataset.attrs.get("error", "no error recorded"))
 
 
 def _tolerance(text: str) -> float:

@@ -30,9 +30,8 @@ import xarray as xr
 from thesis_repro.errors import StatisticsError
 from thesis_repro.spectral import THESIS_POINTS, band_peaks, file_window_analysis, window_statistics
 from thesis_repro.storage.atomic import write_text_atomic
-from thesis_repro.storage.layout import design_table_paths, record_path
+from thesis_repro.storage.layout import design_table_paths
 from thesis_repro.storage.netcdf import write_atomic
-from thesis_repro.storage.run_records import read_run_record
 
 __all__ = [
     "PEAK_FIELDS",
@@ -103,20 +102,11 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
     ``path`` is a NetCDF file written by :mod:`thesis_repro.storage.netcdf`; ``file`` is the name to
     record (default: ``path``). A run whose window did not fill (``status`` attribute
     ``window_incomplete``) gets NaN statistics and no peaks, and so does a diverged case
-    (no NetCDF file, only its run record, status ``diverged``). Raises
+    (its status-only case file, status ``diverged``, has no data variables). Raises
     :class:`StatisticsError` if the file is missing or is not a case result.
     """
 
     path = Path(path)
-    if not path.is_file() and record_path(path).is_file():
-        record = read_run_record(record_path(path))
-        if record.get("status") == "diverged":  # a diverged case has a record and no NetCDF
-            return RunStatistics(
-                file=str(file if file is not None else path), design=str(record["design"]),
-                variant=_variant_of(str(file if file is not None else path)), rpm=float(record["rpm"]),
-                fidelity=str(record["fidelity"]), status="diverged", t_skip=float(record.get("t_skip", math.nan)),
-                config_hash=str(record["config_hash"]), statistics=dict.fromkeys(STATISTIC_FIELDS, math.nan),
-                peaks=())
     if not path.is_file():
         raise StatisticsError(f"{path}: no such file")
     try:
@@ -125,7 +115,8 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
         raise StatisticsError(f"{path}: not a readable NetCDF file ({error})") from None
     with dataset:
         missing = [key for key in ("design", "rpm", "fidelity", "status", "config_hash") if key not in dataset.attrs]
-        if "displacement" not in dataset or missing:
+        diverged = dataset.attrs.get("status") == "diverged"
+        if ("displacement" not in dataset and not diverged) or missing:
             raise StatisticsError(f"{path}: not a thesis-repro case file (needs the 'displacement' variable and "
                                   f"the attributes design, rpm, fidelity, status, config_hash; missing: "
                                   f"{', '.join(missing) or 'displacement'})")

@@ -7,7 +7,8 @@ through the run plan (:mod:`thesis_repro.reproduction.run_plan`), a design's pla
 (:mod:`thesis_repro.reproduction.band_tables`), checked against the case's configuration hash. A case the
 workflow did not run, a missing or stale result, and a diverged case each get their own
 status and reason, so that the report can say so instead of failing. A diverged case has a run record
-``{rpm}.json`` (:mod:`thesis_repro.storage.netcdf`) and no NetCDF file; its error comes from the record.
+``{rpm}.json`` (:mod:`thesis_repro.storage.run_records`) and a status-only case file; its error comes
+from the record.
 """
 
 from __future__ import annotations

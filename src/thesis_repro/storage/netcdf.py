@@ -16,8 +16,11 @@ Files are written atomically (temporary file in the same folder, then rename).
 
 Beside each case file the workflow keeps a *run record* ``{rpm}.json`` (:func:`write_run_record`):
 the case's status (``ok``, ``window_incomplete`` or ``diverged``), its config hash, and for a
-diverged case the error, step and time. A diverged case has a record but no NetCDF file:
-the printed elastomer program diverges, and that is a result the tables and the report show.
+diverged case the error, step and time. A diverged case of the workflow also gets a
+*status-only* case file (:func:`diverged_dataset`: the attributes ``status = "diverged"``,
+``error``, ``diverged_step``, ``diverged_time_s`` and the case's provenance, no data variables),
+so that every case has both of its declared output files; the printed elastomer program
+diverges, and that is a result the tables and the report show.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import config_hash
+from thesis_repro.errors import DivergenceError
 from thesis_repro.solver.simulate import SimulationResult
 from thesis_repro.storage.provenance import code_version, host, package_versions
 
@@ -100,14 +104,32 @@ def result_dataset(result: SimulationResult, case: dict) -> xr.Dataset:
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
 
-
-
-
-
-
-
-
-
+def diverged_dataset(case: dict, error: DivergenceError) -> xr.Dataset:
+    """The status-only case file of a diverged case: no data variables, the attributes
+    ``status`` (``diverged``), ``error``, ``diverged_step``, ``diverged_time_s`` [s] and the
+    case's identity and provenance (design, rpm [rev/min], fidelity, config hash and JSON)."""
+    return xr.Dataset(attrs={
+        "title": f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
+                 f"{case['fidelity']} fidelity (diverged: no time series)",
+        "Conventions": "CF-1.8",
+        "format_version": FORMAT_VERSION,
+        "design": case["design"],
+        "design_type": case["absorber"]["type"],
+        "rpm": float(case["rpm"]),
+        "rpm_units": "rev/min",
+        "fidelity": case["fidelity"],
+        "status": "diverged",
+        "error": str(error),
+        "diverged_step": int(error.step),
+        "diverged_time_s": float(error.time_s),
+        "diverged_time_s_units": "s",
+        "config_hash": config_hash(case),
+        "config_json": json.dumps(case, sort_keys=True),
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        **{f"solver_{k}": _attr(v) for k, v in case["solver"].items()},
+        **{f"code_{k}": _attr(v) for k, v in code_version().items()},
+        **{f"host_{k}": _attr(v) for k, v in host().items()},
+    })
 
 
 def write_atomic(dataset: xr.Dataset, path: Path | str) -> Path:

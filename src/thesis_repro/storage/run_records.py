@@ -1,9 +1,9 @@
 """Run records: the ``{rpm}.json`` beside each case file.
 
 A record holds the case's status (``ok``, ``window_incomplete`` or ``diverged``), its config
-hash, and for a diverged case the error, step and time. A diverged case has a record but no
-NetCDF file: the printed elastomer program diverges, and that is a result the tables and
-the report show.
+hash, and for a diverged case the error, step and time. A diverged case has a record and a
+status-only case file (:func:`thesis_repro.storage.netcdf.diverged_dataset`): the printed
+elastomer program diverges, and that is a result the tables and the report show.
 """
 
 from __future__ import annotations
