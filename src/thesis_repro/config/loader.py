@@ -16,6 +16,8 @@ the entry and the field.
 
 from __future__ import annotations
 
+import copy
+import functools
 import importlib.resources
 import math
 from pathlib import Path
@@ -58,9 +60,20 @@ def absorber_switches() -> dict:
     return switches
 
 
+@functools.lru_cache(maxsize=None)
+def _parsed_schema(path: Path, mtime_ns: int) -> dict:
+    return read_yaml(path)
+
+
+def read_schema(path: Path) -> dict:
+    """A schema file, parsed once per process (and again when it changes): the workflow
+    validates hundreds of case configurations while Snakemake reads it. A fresh copy each call."""
+    return copy.deepcopy(_parsed_schema(path, path.stat().st_mtime_ns))
+
+
 def fidelity_schema() -> dict:
     """The fidelities schema with the absorber types' switches added to its switch section."""
-    schema = read_yaml(SCHEMA_DIR / "fidelities.schema.yaml")
+    schema = read_schema(SCHEMA_DIR / "fidelities.schema.yaml")
     section = schema["additionalProperties"]["properties"]["switches"]
     for name, switch in absorber_switches().items():
         section["properties"][name] = switch.schema()
@@ -69,7 +82,7 @@ def fidelity_schema() -> dict:
 
 
 def _schema(name: str) -> dict:
-    return fidelity_schema() if name == "fidelities" else read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
+    return fidelity_schema() if name == "fidelities" else read_schema(SCHEMA_DIR / f"{name}.schema.yaml")
 
 
 def with_absorber_switch_defaults(fidelities: object) -> object:

@@ -1,5 +1,0 @@
-"""Snakemake wrapper: simulate some cases of one switch's ablation (thesis_repro.jobs.ablation_cases_job)."""
-from thesis_repro.jobs import ablation_cases_job
-
-ablation_cases_job(snakemake.config, snakemake.params.switch, snakemake.params.results, snakemake.params.paths,
-                   snakemake.log[0])
