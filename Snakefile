@@ -6,7 +6,6 @@ configfile: str(Path(workflow.basedir) / "config" / "config.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
-include: "workflow/rules/variants.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 

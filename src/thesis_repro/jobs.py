@@ -14,15 +14,16 @@ from pathlib import Path
 
 from thesis_repro.config.loader import load_workflow_config
 from thesis_repro.errors import ConfigError, DivergenceError, TrackingError
-from thesis_repro.execution import prepare_cases, run_cases
+from thesis_repro.execution import run_cases
 from thesis_repro.frequency.steady_state import sweep
 from thesis_repro.report.build import build_report
 from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff import compute_diff, write_diff_reports
-from thesis_repro.reproduction.run_plan import build_plan
-from thesis_repro.storage.layout import netcdf_path
+from thesis_repro.scheduling import batch_named, case_batches, max_cases_per_job, workflow_cases
+from thesis_repro.storage.layout import (AGREEMENT_FILE, DIFF_JSON, DIFF_MARKDOWN, ablation_diff_file,
+                                         design_table_paths, record_path, results_root)
 from thesis_repro.storage.netcdf import write_atomic
-from thesis_repro.studies.ablation import run_ablation_cases, write_ablation_diff
+from thesis_repro.studies.ablation import write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset, tuning_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
@@ -33,22 +34,13 @@ def _configurations(snakemake_config: dict):
     return config, load_report_settings(config)
 
 
-def ablation_cases_job(snakemake_config: dict, switch: str, results_dir: str, paths: list[str],
-                       log_path: str) -> None:
-    """Simulate some cases of the ablation of ``switch`` (``{results}/ablation/{switch}/runs/…``)."""
+def ablation_diff_job(snakemake_config: dict, switch: str, output: str, log_path: str) -> None:
+    """Tabulate and diff the simulated ablation of ``switch``; ``output`` is its
+    ``{results}/ablation/{switch}/diff.json`` (the results directory is found from it)."""
 
     def work(log):
         config, settings = _configurations(snakemake_config)
-        run_ablation_cases(config, settings, switch, results_dir, paths, log=log)
-
-    guarded_job(log_path, work)
-
-
-def ablation_diff_job(snakemake_config: dict, switch: str, results_dir: str, log_path: str) -> None:
-    """Tabulate and diff the simulated ablation of ``switch`` (``{results}/ablation/{switch}/diff.json``)."""
-
-    def work(log):
-        config, settings = _configurations(snakemake_config)
+        results_dir = results_root(output, ablation_diff_file(switch))
         print(f"wrote {write_ablation_diff(config, settings, switch, results_dir)}", file=log)
 
     guarded_job(log_path, work)
@@ -78,11 +70,13 @@ def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, l
     guarded_job(log_path, work)
 
 
-def agreement_job(snakemake_config: dict, results_dir: str, output: str, log_path: str) -> None:
-    """RK4 against the exact steady state for every corrected workflow run."""
+def agreement_job(snakemake_config: dict, output: str, log_path: str) -> None:
+    """RK4 against the exact steady state for every corrected workflow run; ``output`` is
+    ``{results}/beyond/agreement.nc`` (the results directory is found from it)."""
 
     def work(log):
         config, _ = _configurations(snakemake_config)
+        results_dir = results_root(output, AGREEMENT_FILE)
         write_atomic(agreement_dataset(config, results_dir, config["designs"]), output)
         print(f"wrote {output}", file=log)
 
@@ -113,12 +107,13 @@ def tuning_job(snakemake_config: dict, design: str, output: str, log_path: str) 
     guarded_job(log_path, work)
 
 
-def report_job(snakemake_config: dict, results_dir: str, output: str, log_path: str) -> None:
-    """``reports/index.html``."""
+def report_job(snakemake_config: dict, diff_json: str, output: str, log_path: str) -> None:
+    """``reports/index.html`` from the results directory that holds ``diff_json`` (its input
+    ``{results}/diff.json``)."""
 
     def work(log):
         config = load_workflow_config(snakemake_config)
-        build_report(config, Path(results_dir), Path(output))
+        build_report(config, results_root(diff_json, DIFF_JSON), Path(output))
         print(f"wrote {output}", file=log)
 
     guarded_job(log_path, work)
@@ -140,50 +135,48 @@ def guarded_job(log_path: str, work) -> None:
             raise SystemExit(1) from None
 
 
-def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, records, log_path) -> None:
-    """One Snakemake job: validate every case first, then simulate them one by one.
+def simulate_batch_job(snakemake_config: dict, rule: str, outputs: list[str], log_path: str) -> None:
+    """One simulation job of the workflow: the batch of cases its rule is named after
+    (:func:`thesis_repro.scheduling.case_batches`), handed to :func:`thesis_repro.execution.run_cases`
+    at once.
 
-    ``records`` are the run-record paths of the job's outputs (``{rpm}.json``; the NetCDF
-    files go beside them). Progress goes to ``log_path``. A diverged case is recorded and
-    the job goes on (:func:`run_cases`); other errors end it as :func:`guarded_job` says.
+    ``outputs`` are the rule's outputs as the job sees them (local or storage paths): the case
+    files ``{rpm}.nc`` in the batch's order, then their run records ``{rpm}.json``. Every case is
+    validated before any is simulated; a diverged case is a result (a status-only case file and
+    its record) and the job goes on; other errors end it as :func:`guarded_job` says.
     """
 
     def work(log):
-        config = load_workflow_config(snakemake_config)
-        cases = prepare_cases(config, design, fidelity, speeds)
-        run_cases(cases, [netcdf_path(r) for r in records], log=log, records=True)
+        config, settings = _configurations(snakemake_config)
+        cases = workflow_cases(config, settings).cases
+        batch = batch_named(case_batches(cases, max_cases_per_job(config)), rule)
+        case_files = [Path(output) for output in outputs if output.endswith(".nc")]
+        records = [output for output in outputs if output.endswith(".json")]
+        expected = [str(record_path(file)) for file in case_files]
+        if len(case_files) != len(batch.files) or records != expected or not all(
+                file.as_posix().endswith(name) for file, name in zip(case_files, batch.files)):
+            raise ConfigError(f"rule {rule}: outputs do not match its cases ({', '.join(batch.files)})")
+        print(f"{rule}: {len(batch.files)} cases, {batch.fidelity} fidelity, {batch.rpm:g} rev/min", file=log)
+        run_cases([cases[name] for name in batch.files], case_files, log=log, records=True)
 
     guarded_job(log_path, work)
 
 
-def run_variant_job(snakemake_config: dict, paths: list[str], outputs: list[str], log_path: str) -> None:
-    """One Snakemake job of variant cases: resolve the plan, then simulate ``paths`` one by one.
-
-    ``paths`` are variant files of the plan (relative to the results directory) and
-    ``outputs`` the run records to write (``{rpm}.json``, NetCDF files beside them), in the
-    same order; errors as in :func:`thesis_repro.jobs.guarded_job`.
-    """
-
-    def work(log):
-        plan = build_plan(load_workflow_config(snakemake_config))
-        unknown = [p for p in paths if p not in plan.variants]
-        if unknown:
-            raise ConfigError(f"not variant files of {plan.source}: {', '.join(unknown)}")
-        run_cases([plan.variants[p] for p in paths], [netcdf_path(r) for r in outputs], log=log, records=True)
-
-    guarded_job(log_path, work)
-
-
-def tables_job(snakemake_config: dict, results_dir: str, fidelity: str, files_by_design: dict, log_path: str) -> None:
-    """The band-statistics tables of one fidelity (``{results}/tables/{fidelity}/``)."""
+def tables_job(snakemake_config: dict, fidelity: str, files_by_design: dict, outputs: list[str], log_path: str) -> None:
+    """The band-statistics tables of one fidelity; ``files_by_design`` are the case files of each
+    design relative to the results directory, ``outputs`` the table files
+    (``{results}/tables/{fidelity}/…``, the results directory is found from the first)."""
+    design = next(iter(files_by_design))
+    results_dir = results_root(outputs[0], design_table_paths(f"tables/{fidelity}", design)[0])
     guarded_job(log_path, lambda log: write_tables(results_dir, fidelity, dict(files_by_design)))
 
 
-def diff_job(snakemake_config: dict, results_dir: str, markdown: str, json_path: str, log_path: str) -> None:
-    """The diff against the published tables: ``{results}/diff.md`` and ``diff.json``."""
+def diff_job(snakemake_config: dict, markdown: str, json_path: str, log_path: str) -> None:
+    """The diff against the published tables: ``{results}/diff.md`` and ``diff.json`` (the
+    results directory is found from them)."""
 
     def work(log):
-        diff = compute_diff(load_workflow_config(snakemake_config), results_dir)
+        diff = compute_diff(load_workflow_config(snakemake_config), results_root(markdown, DIFF_MARKDOWN))
         write_diff_reports(diff, markdown, json_path)
         print(f"diff: exit code {diff.exit_code}", file=log)
 

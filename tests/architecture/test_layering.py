@@ -20,7 +20,7 @@ PACKAGE = REPO_ROOT / "src" / "thesis_repro"
 
 #: Layer of every top-level module or folder of the package, lowest first.
 LAYERS = ("errors", "model", "config", "solver", "spectral", "frequency", "storage", "execution",
-          "reproduction", "studies", "report", ("jobs", "cli"), ("__init__", "__main__"))
+          "reproduction", "studies", "report", ("scheduling", "jobs", "cli"), ("__init__", "__main__"))
 
 
 def layer_rank(module: str) -> int:

@@ -6,7 +6,7 @@ by calling thesis_repro's functions as the workflow's jobs do — plus the repor
 a one-switch, one-speed ablation (and a flywheel switch the workflow cannot ablate: it does not
 run the flywheel), the elastomer divergence evidence and the beyond-the-thesis
 files on small speed grids (the tuning is left out: the report must say it is not computed).
-The printed elastomer program diverges, so its thesis-fidelity cases have run records only.
+The printed elastomer program diverges, so its thesis-fidelity cases have status-only case files.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.storage.layout import run_file
 from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.storage.tracking import Store
-from thesis_repro.studies.ablation import ablation_case_jobs, run_ablation_cases, write_ablation_diff
+from thesis_repro.studies.ablation import ablation_directory, ablation_plan, write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
@@ -83,8 +83,9 @@ def _simulate(small: SmallResults, config: dict, store: Store) -> None:
 
 def _report_data(small: SmallResults, config: dict, store: Store) -> None:
     settings = load_report_settings(config, small.settings_file)
-    for paths in ablation_case_jobs(config, settings, ABLATED, cases_per_job=5):  # as the workflow's jobs
-        run_ablation_cases(config, settings, ABLATED, small.results, list(paths), store=store)
+    _, ablation, _ = ablation_plan(config, settings, ABLATED)
+    root = ablation_directory(small.results, ABLATED)
+    run_cases(list(ablation.variants.values()), [root / path for path in ablation.variants], store=store, records=True)
     write_ablation_diff(config, settings, ABLATED, small.results)
     write_divergence_evidence(config, settings.divergence_speeds,
                               small.results / "findings" / "elastomer_divergence.json")

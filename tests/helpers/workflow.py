@@ -2,8 +2,8 @@
 
 Every workflow runs in its own temporary ``--directory`` (never the repository root). The
 small configuration is one design, two fidelities and three speeds with a shortened run
-(60 revolutions, 512 samples, thesis t_skip 0.3 s), three cases per job: two jobs that a
-``-j2`` run executes at once, each taking a few seconds.
+(60 revolutions, 512 samples, thesis t_skip 0.3 s): six simulation jobs (one per fidelity and
+speed, :mod:`thesis_repro.scheduling`), each taking a few seconds, two at a time under ``-j2``.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ DESIGN = "ideal_10"
 SPEEDS = (6000, 5500, 5000)
 FIDELITIES = ("thesis", "corrected")
 TARGETS = tuple(f"results/runs/{fidelity}/{DESIGN}/{rpm}.nc" for fidelity in FIDELITIES for rpm in SPEEDS)
-#: What the rules produce and snakemake is asked for: the run records beside the case files.
+#: The run records beside the case files (the rules declare both).
 RECORDS = tuple(target.replace(".nc", ".json") for target in TARGETS)
 
 #: Give up on a workflow that has not finished after this long (a hang, not a timing check).
@@ -46,13 +46,13 @@ def small_config(directory: Path, solver_changes: dict | None = None, **changes)
     config = yaml.safe_load((REPO_ROOT / "config" / "config.yaml").read_text())
     config.update({"fidelities_file": str(directory / "fidelities.yaml"),
                    "designs": [DESIGN], "speeds_rpm": list(SPEEDS), "fidelities": list(FIDELITIES),
-                   "results_dir": "results", "cases_per_job": 3, **changes})
+                   "results_dir": "results", **changes})
     path = directory / "small.yaml"
     path.write_text(yaml.safe_dump(config))
     return path
 
 
-def command(workdir: Path, *args: str, targets=RECORDS) -> list[str]:
+def command(workdir: Path, *args: str, targets=TARGETS + RECORDS) -> list[str]:
     """The snakemake command line for ``workdir`` with its small configuration."""
     return [*SNAKEMAKE, "-s", str(REPO_ROOT / "Snakefile"), "--directory", str(workdir), *args, *targets,
             "--configfile", str(workdir / "small.yaml")]
@@ -66,7 +66,7 @@ def environment() -> dict:
     return env
 
 
-def run(workdir: Path, *args: str, targets=RECORDS) -> subprocess.CompletedProcess:
+def run(workdir: Path, *args: str, targets=TARGETS + RECORDS) -> subprocess.CompletedProcess:
     """Run snakemake to completion in ``workdir``."""
     return subprocess.run(command(workdir, *args, targets=targets), capture_output=True, text=True,
                           timeout=TIMEOUT_S, env=environment())

@@ -116,12 +116,6 @@ def test_identical_specs_of_two_runs_share_one_variant_file(tmp_path, project_co
     assert len(plan.variants) == len(plan.speeds)
 
 
-def test_variant_jobs_hold_at_most_cases_per_job(plan):
-    jobs = plan.variant_jobs(4)
-    assert all(len(job.paths) <= 4 for job in jobs)
-    assert sorted(p for job in jobs for p in job.paths) == sorted(plan.variants)
-
-
 def test_a_run_of_an_undefined_design_with_requires_is_pending(tmp_path, project_config):
     def change(document):
         document["runs"]["future"] = {"requires": "magnetic", "as_run": {"design": "magnet_1"},

@@ -8,30 +8,34 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
+from thesis_repro.scheduling import case_batches, max_cases_per_job, workflow_cases
 from thesis_repro.storage.layout import record_path
-from thesis_repro.storage.layout import run_file
 from thesis_repro.storage import tracking
+from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
 
 try:
     SETTINGS = load_workflow_config(config)
     tracking.check_workflow(SETTINGS)  # every case's window and analysis settings, before any job
+    REPORT_SETTINGS = load_report_settings(SETTINGS)
+    # every case the workflow simulates (plain, the published tables' variants, the ablation),
+    # by case file relative to RESULTS, and the jobs that simulate them (thesis_repro.scheduling)
+    WORKFLOW_CASES = workflow_cases(SETTINGS, REPORT_SETTINGS)
+    CASE_BATCHES = case_batches(WORKFLOW_CASES.cases, max_cases_per_job(SETTINGS))
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 
 RESULTS = SETTINGS.get("results_dir", "results")
-CASES_PER_JOB = SETTINGS.get("cases_per_job", 5)
-SPEED_CHUNKS = [SETTINGS["speeds_rpm"][i:i + CASES_PER_JOB]
-                for i in range(0, len(SETTINGS["speeds_rpm"]), CASES_PER_JOB)]
+RUN_PLAN = WORKFLOW_CASES.run_plan
 
 
-def run_record(fidelity, design, rpm):
-    """results/runs/{fidelity}/{design}/{rpm}.json: the run record of a case, which the rules
-    track (the case file {rpm}.nc is written beside it, except for a diverged case)."""
-    return str(record_path(f"{RESULTS}/{run_file(fidelity, design, rpm)}"))
+def case_outputs(files):
+    """The case files ({rpm}.nc) and then their run records ({rpm}.json) of case files
+    relative to RESULTS: what a simulation job writes, every file declared."""
+    case_files = [f"{RESULTS}/{file}" for file in files]
+    return case_files + [str(record_path(file)) for file in case_files]
 
 
-ALL_RUNS = [run_record(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTINGS["designs"]
-            for rpm in SETTINGS["speeds_rpm"]]
+ALL_RUNS = case_outputs(WORKFLOW_CASES.cases)
 
 wildcard_constraints:
     fidelity="|".join(SETTINGS["fidelities"]),

@@ -1,18 +1,13 @@
 # The HTML report: reports/index.html, and the data of its sections that the
 # workflow's own runs do not give (thesis_repro.report): the quirk ablation's extra runs
 # (results/ablation/{switch}/), the elastomer divergence evidence (results/findings/), and
-# the analyses beyond the thesis (results/beyond/). What they compute is config/report.yaml.
-from thesis_repro.studies.ablation import ablated_switches, ablation_case_jobs
+# the analyses beyond the thesis (results/beyond/). What they compute is config/report.yaml
+# (REPORT_SETTINGS, loaded in common.smk).
+from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
 from thesis_repro.report.build import template_files
-from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
-
-try:
-    REPORT_SETTINGS = load_report_settings(SETTINGS)
-except ConfigError as error:
-    sys.exit(f"thesis-repro: report configuration error: {error}")
 
 # the extra runs cover the designs and speeds the workflow runs (all of them for config/config.yaml)
-ABLATION_SWITCHES = ablated_switches(SETTINGS, REPORT_SETTINGS)
+ABLATION_SWITCHES = list(WORKFLOW_CASES.ablation_plans)
 TUNED_DESIGNS = REPORT_SETTINGS.tuned_designs(SETTINGS)
 ABLATION_OUTPUTS = [f"{RESULTS}/ablation/{switch}/diff.json" for switch in ABLATION_SWITCHES]
 DIVERGENCE_OUTPUT = f"{RESULTS}/findings/elastomer_divergence.json"
@@ -22,52 +17,41 @@ BEYOND_OUTPUTS = [f"{RESULTS}/beyond/modes.nc", f"{RESULTS}/beyond/campbell.nc",
 REPORT_OUTPUT = "reports/index.html"
 
 wildcard_constraints:
-    switch="|".join(ABLATION_SWITCHES) or "^$",
     tuned="|".join(TUNED_DESIGNS) or "^$",
 
 
-# The ablation's cases are ordinary jobs (a few cases each, one NetCDF file and run record per
-# case, so -j sees them and a rerun resumes); one job per switch then tabulates and diffs them.
-ABLATION_CASES = {switch: ablation_case_jobs(SETTINGS, REPORT_SETTINGS, switch, CASES_PER_JOB)
-                  for switch in ABLATION_SWITCHES}
+# The ablation's cases are simulated with the workflow's other cases (simulate.smk); one job per
+# switch then tabulates and diffs them.
+def ablation_tables(switch):
+    """The runs file and table files the ablation of ``switch`` writes beside its diff."""
+    plan = WORKFLOW_CASES.ablation_plans[switch]
+    root = f"{RESULTS}/ablation/{switch}"
+    return [f"{root}/{ABLATION_RUNS_FILE}"] + [str(p) for design in ablation_files_by_design(plan)
+                                                for p in design_table_paths(f"{root}/tables/{plan.fidelity}", design)]
 
 
-def ablation_records(switch, paths):
-    """The run records ({rpm}.json) of ablation case files (relative to the switch's directory)."""
-    return [str(record_path(f"{RESULTS}/ablation/{switch}/{path}")) for path in paths]
+for switch in ABLATION_SWITCHES:
 
-
-for switch, jobs in ABLATION_CASES.items():
-    for job_index, job_paths in enumerate(jobs):
-
-        rule:
-            name:
-                f"ablation_cases_{switch}_{job_index}"
-            output:
-                ablation_records(switch, job_paths),
-            params:
-                switch=switch,
-                paths=list(job_paths),
-                results=RESULTS,
-            log:
-                f"{RESULTS}/logs/ablation/{switch}/cases{job_index}.log",
-            script:
-                "../scripts/ablation_cases.py"
-
-
-rule ablation:
-    input:
-        lambda wildcards: [r for job in ABLATION_CASES[wildcards.switch] for r in ablation_records(wildcards.switch, job)],
-        RUN_PLAN.source,
-        REPORT_SETTINGS_FILE,
-    output:
-        f"{RESULTS}/ablation/{{switch}}/diff.json",
-    params:
-        results=RESULTS,
-    log:
-        f"{RESULTS}/logs/ablation/{{switch}}.log",
-    script:
-        "../scripts/ablation.py"
+    rule:
+        name:
+            f"ablation_{switch}"
+        input:
+            [f"{RESULTS}/{file}" for file in WORKFLOW_CASES.ablation_files(switch)],
+            RUN_PLAN.source,
+            REPORT_SETTINGS_FILE,
+        output:
+            ablation_tables(switch),
+            diff=f"{RESULTS}/ablation/{switch}/diff.json",
+        params:
+            switch=switch,
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=10,
+        log:
+            f"{RESULTS}/logs/ablation/{switch}.log",
+        script:
+            "../scripts/ablation.py"
 
 
 rule elastomer_divergence:
@@ -77,6 +61,10 @@ rule elastomer_divergence:
         DIVERGENCE_OUTPUT,
     params:
         designs=SETTINGS["designs"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     log:
         f"{RESULTS}/logs/findings/elastomer_divergence.log",
     script:
@@ -91,6 +79,10 @@ rule beyond_modes:
         campbell=f"{RESULTS}/beyond/campbell.nc",
     params:
         designs=SETTINGS["designs"],  # re-run when the workflow's designs change
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
     log:
         f"{RESULTS}/logs/beyond/modes.log",
     script:
@@ -103,8 +95,11 @@ rule beyond_agreement:
     output:
         f"{RESULTS}/beyond/agreement.nc",
     params:
-        results=RESULTS,
         designs=SETTINGS["designs"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
     log:
         f"{RESULTS}/logs/beyond/agreement.log",
     script:
@@ -116,6 +111,10 @@ rule beyond_sweep:
         REPORT_SETTINGS_FILE,
     output:
         f"{RESULTS}/beyond/sweep/{{design}}.nc",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
     log:
         f"{RESULTS}/logs/beyond/sweep/{{design}}.log",
     script:
@@ -127,6 +126,10 @@ rule beyond_tuning:
         REPORT_SETTINGS_FILE,
     output:
         f"{RESULTS}/beyond/tuning/{{tuned}}.nc",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=60,
     log:
         f"{RESULTS}/logs/beyond/tuning/{{tuned}}.log",
     script:
@@ -136,17 +139,23 @@ rule beyond_tuning:
 rule report:
     input:
         ALL_TABLES,
-        DIFF_OUTPUTS,
+        ALL_RUNS,  # the spectra and the provenance of every case file
+        [path for switch in ABLATION_SWITCHES for path in ablation_tables(switch)],
+        DIFF_OUTPUTS[0],
         ABLATION_OUTPUTS,
         DIVERGENCE_OUTPUT,
         BEYOND_OUTPUTS,
         REPORT_SETTINGS_FILE,
         template_files(),
+        diff_json=DIFF_OUTPUTS[1],
     output:
         REPORT_OUTPUT,
     params:
-        results=RESULTS,
         designs=SETTINGS["designs"],
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
     log:
         f"{RESULTS}/logs/report.log",
     script:

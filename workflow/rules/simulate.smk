@@ -1,16 +1,28 @@
-# One job simulates a chunk of speeds of one design and fidelity (process start-up and
-# numba cache loading would otherwise dominate); outputs stay one NetCDF file per case, with
-# its run record beside it (the rule's output: a diverged case has a record but no NetCDF).
-for chunk_index, chunk_speeds in enumerate(SPEED_CHUNKS):
+# Every case the workflow simulates (plain runs, the published tables' variant runs, the
+# ablation's cases) in jobs of one fidelity and speed (thesis_repro.scheduling.case_batches):
+# all designs, variants and ablation cases at one speed together, split into equal parts of at
+# most max_cases_per_job cases (the profiles set it), so that a job's start-up is a small
+# fraction of its work. Outputs stay one case file {rpm}.nc and run record {rpm}.json per case
+# (a diverged case: a status-only case file). The job finds its cases by the rule's name.
+from thesis_repro.scheduling import batch_runtime_minutes
+
+for batch in CASE_BATCHES:
 
     rule:
         name:
-            f"simulate_speeds_{chunk_index}"
+            batch.name
         output:
-            [run_record("{fidelity}", "{design}", rpm) for rpm in chunk_speeds],
+            case_outputs(batch.files),
         params:
-            speeds=chunk_speeds,
+            cases_sha256=batch.fingerprint,  # re-run the speed's cases when a case's configuration changes
+        threads: 1  # the kernel is single-threaded; two jobs share the two cores under -j2
+        resources:
+            # peak RSS of a simulation job: 290-310 MB measured (/usr/bin/time -v, 1-40 cases; the
+            # result arrays of a case are ~1.3 MB), with headroom for the lane-batched solver
+            mem_mb=1000,
+            # the batch's RK4 step bound at 2 µs/step (3x the measured 0.67) + 60 s start-up
+            runtime=batch_runtime_minutes(batch),
         log:
-            f"{RESULTS}/logs/simulate/{{fidelity}}/{{design}}/chunk{chunk_index}.log",
+            f"{RESULTS}/logs/simulate/{batch.name}.log",
         script:
             "../scripts/simulate.py"

@@ -1,9 +1,10 @@
 # Per-case statistics gathered into one table per fidelity and design (thesis_repro.reproduction.band_tables):
 # results/tables/{fidelity}/{design}.csv, .peaks.csv and .nc; and the diff against the
 # published tables (thesis_repro.reproduction.diff): results/diff.md and results/diff.json.
-# One job per fidelity computes the statistics of all its cases.
+# One job per fidelity computes the statistics of all its cases (reading their case files,
+# a diverged case's status-only file included).
 from thesis_repro.reproduction.published import default_directory as published_directory
-from thesis_repro.storage.layout import design_table_paths
+from thesis_repro.storage.layout import design_table_paths, run_file
 
 TABLE_FILES = {
     fidelity: {design: [run_file(fidelity, design, rpm) for rpm in SETTINGS["speeds_rpm"]]
@@ -24,13 +25,15 @@ DIFF_OUTPUTS = [f"{RESULTS}/diff.md", f"{RESULTS}/diff.json"]
 
 rule design_tables:
     input:
-        lambda wildcards: [str(record_path(f"{RESULTS}/{file}")) for files in TABLE_FILES[wildcards.fidelity].values()
-                           for file in files],
+        lambda wildcards: [f"{RESULTS}/{file}" for files in TABLE_FILES[wildcards.fidelity].values() for file in files],
     output:
         table_outputs("{fidelity}"),
     params:
-        results=RESULTS,
         files=lambda wildcards: TABLE_FILES[wildcards.fidelity],
+    threads: 1
+    resources:
+        mem_mb=1000,  # measured: see docs/cluster.md
+        runtime=15,
     log:
         f"{RESULTS}/logs/tables/{{fidelity}}.log",
     script:
@@ -40,13 +43,18 @@ rule design_tables:
 rule diff:
     input:
         table_outputs(RUN_PLAN.fidelity),
+        # the run records of the plain runs: a diverged case's error is shown beside its block
+        [str(record_path(f"{RESULTS}/{file}")) for files in TABLE_FILES.get(RUN_PLAN.fidelity, {}).values()
+         for file in files],
         runs=RUN_PLAN.source,
         published=sorted(str(p) for p in published_directory().glob("table*.csv")),
     output:
         markdown=DIFF_OUTPUTS[0],
         json=DIFF_OUTPUTS[1],
-    params:
-        results=RESULTS,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     log:
         f"{RESULTS}/logs/diff.log",
     script:

@@ -1,4 +1,4 @@
 """Snakemake wrapper: RK4 against the exact steady state (thesis_repro.jobs.agreement_job)."""
 from thesis_repro.jobs import agreement_job
 
-agreement_job(snakemake.config, snakemake.params.results, snakemake.output[0], snakemake.log[0])
+agreement_job(snakemake.config, snakemake.output[0], snakemake.log[0])

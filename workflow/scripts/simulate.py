@@ -1,5 +1,4 @@
-"""Snakemake wrapper: simulate the speeds of one job (thesis_repro.jobs.run_job)."""
-from thesis_repro.jobs import run_job
+"""Snakemake wrapper: simulate the batch of cases the rule is named after (thesis_repro.jobs.simulate_batch_job)."""
+from thesis_repro.jobs import simulate_batch_job
 
-run_job(snakemake.config, snakemake.wildcards.design, snakemake.wildcards.fidelity, snakemake.params.speeds,
-        list(snakemake.output), snakemake.log[0])
+simulate_batch_job(snakemake.config, snakemake.rule, list(snakemake.output), snakemake.log[0])

@@ -46,7 +46,6 @@ __all__ = [
     "Resolution",
     "RunPlan",
     "TablePlan",
-    "VariantJob",
     "build_plan",
     "physics_hash",
     "run_file",
@@ -129,17 +128,6 @@ class TablePlan:
         return self.blocks.get(heading, {}).get(point)
 
 
-@dataclass(frozen=True)
-class VariantJob:
-    """Variant cases simulated by one Snakemake job: result paths and their case configurations."""
-
-    fidelity: str
-    design: str
-    variant: str
-    paths: tuple[str, ...]
-    cases: tuple[dict, ...]
-
-
 @dataclass
 class RunPlan:
     """The resolved run configurations (see the module docstring).
@@ -194,20 +182,6 @@ class RunPlan:
 
         labels = [rpm_label(rpm) for rpm in self.speeds]
         return ", ".join(labels[r[0]] if len(r) == 1 else f"{labels[r[0]]}–{labels[r[-1]]}" for r in ranges)
-
-    def variant_jobs(self, cases_per_job: int) -> list[VariantJob]:
-        """The variant cases grouped by design and variant, at most ``cases_per_job`` per job."""
-        groups: dict[tuple[str, str, str], list[str]] = {}
-        for path in self.variants:
-            _, fidelity, design, variant, _ = path.split("/")
-            groups.setdefault((fidelity, design, variant), []).append(path)
-        jobs = []
-        for (fidelity, design, variant), paths in groups.items():
-            for start in range(0, len(paths), cases_per_job):
-                chunk = tuple(paths[start:start + cases_per_job])
-                jobs.append(VariantJob(fidelity, design, variant, chunk,
-                                       tuple(self.variants[p] for p in chunk)))
-        return jobs
 
     def variant_files(self, fidelity: str, design: str) -> list[str]:
         """Variant result paths of ``design`` in ``fidelity`` (the plain runs are the workflow's own)."""

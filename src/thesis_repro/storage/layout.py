@@ -14,6 +14,13 @@ from pathlib import Path
 #: The diff against the published tables, relative to the results directory (Markdown, JSON).
 DIFF_MARKDOWN = "diff.md"
 DIFF_JSON = "diff.json"
+#: RK4 against the exact steady state (the analyses beyond the thesis), relative to the results directory.
+AGREEMENT_FILE = "beyond/agreement.nc"
+
+
+def ablation_diff_file(switch: str) -> str:
+    """The diff of the ablation of ``switch``, relative to the results directory."""
+    return f"ablation/{switch}/diff.json"
 
 
 def record_path(netcdf_path: Path | str) -> Path:
@@ -46,3 +53,15 @@ def design_table_paths(directory: Path | str, design: str) -> tuple[Path, Path, 
     """(rows CSV, peaks CSV, NetCDF) of ``design``'s table in ``directory``."""
     directory = Path(directory)
     return directory / f"{design}.csv", directory / f"{design}.peaks.csv", directory / f"{design}.nc"
+
+
+def results_root(path: Path | str, relative: Path | str) -> Path:
+    """The results directory that holds ``path`` as ``relative`` (``…/results`` for
+    ``…/results/tables/thesis/free_end.csv`` and ``tables/thesis/free_end.csv``): a job finds
+    the results directory from a file it declares, wherever Snakemake (or a storage plugin)
+    put that file, instead of being told a results prefix."""
+    path, relative = Path(path), Path(relative)
+    depth = len(relative.parts)
+    if path.parts[-depth:] != relative.parts:
+        raise ValueError(f"{path} is not the results file {relative}")
+    return Path(*path.parts[:-depth]) if len(path.parts) > depth else Path(".")

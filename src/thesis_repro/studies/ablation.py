@@ -6,14 +6,14 @@ group's runs gets ``--set SWITCH=VALUE``; every other spec is left out (``unrepr
 ...``). The workflow configuration is restricted to the group's designs and the ablation
 speeds; a group whose designs or speeds the workflow does not run is not ablated
 (:func:`ablated_switches`). Then :func:`thesis_repro.reproduction.run_plan.build_plan` resolves it
-(each case becomes a variant). The workflow simulates the cases as ordinary jobs of a few
-cases each (:func:`ablation_case_jobs`, :func:`run_ablation_cases`: one NetCDF file and run
-record per case, so a rerun resumes), then :func:`write_ablation_diff` gathers them
+(each case becomes a variant). The workflow simulates the cases as ordinary jobs, batched with
+its other cases of the same fidelity and speed (:mod:`thesis_repro.scheduling`: one NetCDF file
+and run record per case, so a rerun resumes), then :func:`write_ablation_diff` gathers them
 (:func:`thesis_repro.reproduction.band_tables.write_tables`) and compares them with the published
 tables (:func:`thesis_repro.reproduction.diff.compute_diff`) — the same code as the workflow's own diff.
 
 Layout under ``{results}/ablation/{switch}/``: ``runs.yaml`` (the rewritten runs file),
-``runs/…`` (case files with their run records, a diverged case a record only) and ``tables/…``
+``runs/…`` (case files with their run records) and ``tables/…``
 (as in ``results/``), ``diff.json`` (:meth:`Diff.to_json`).
 The baseline with every switch on is the same restricted diff over the workflow's results
 (:func:`baseline_diff`).
@@ -29,7 +29,6 @@ import yaml
 
 from thesis_repro.config.loader import read_yaml
 from thesis_repro.errors import ConfigError
-from thesis_repro.execution import run_cases
 from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff import Diff, compute_diff
 from thesis_repro.reproduction.run_plan import RUNS_FILE, RunPlan, build_plan
@@ -119,22 +118,12 @@ def ablation_plan(config: dict, settings: ReportSettings, switch: str,
     return restricted, build_plan(restricted, source, document), document
 
 
-def ablation_case_jobs(config: dict, settings: ReportSettings, switch: str, cases_per_job: int) -> list[tuple[str, ...]]:
-    """The case files of ``switch``'s ablation (relative to its directory) in jobs of at most
-    ``cases_per_job`` cases of one design and variant."""
-    _, plan, _ = ablation_plan(config, settings, switch)
-    return [job.paths for job in plan.variant_jobs(cases_per_job)]
-
-
-def run_ablation_cases(config: dict, settings: ReportSettings, switch: str, results_dir: Path | str,
-                       paths: list[str], log=None, store=None) -> list[Path]:
-    """Simulate the ablation cases ``paths`` of ``switch`` (case files relative to its directory)."""
-    _, plan, _ = ablation_plan(config, settings, switch)
-    unknown = [p for p in paths if p not in plan.variants]
-    if unknown:
-        raise ConfigError(f"not case files of the ablation of {switch!r}: {', '.join(unknown)}")
-    root = ablation_directory(results_dir, switch)
-    return run_cases([plan.variants[p] for p in paths], [root / p for p in paths], log=log, store=store, records=True)
+def ablation_files_by_design(plan: RunPlan) -> dict[str, list[str]]:
+    """The case files of an ablation's ``plan`` by design (relative to its directory): one table each."""
+    by_design: dict[str, list[str]] = {}
+    for path in plan.variants:
+        by_design.setdefault(path.split("/")[2], []).append(path)
+    return by_design
 
 
 def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, results_dir: Path | str) -> Path:
@@ -143,10 +132,7 @@ def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, res
     restricted, plan, document = ablation_plan(config, settings, switch)
     root = ablation_directory(results_dir, switch)
     write_text_atomic(yaml.safe_dump(document, sort_keys=False), root / ABLATION_RUNS_FILE)
-    by_design: dict[str, list[str]] = {}
-    for path in plan.variants:
-        by_design.setdefault(path.split("/")[2], []).append(path)
-    write_tables(root, plan.fidelity, by_design)
+    write_tables(root, plan.fidelity, ablation_files_by_design(plan))
     group = settings.ablation_switches[switch]
     diff = compute_diff(restricted, root, plan.source, tables=list(group.tables), plan=plan)
     return write_text_atomic(diff.to_json(), root / "diff.json")

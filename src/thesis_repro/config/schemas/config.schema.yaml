@@ -29,7 +29,7 @@ properties:
     uniqueItems: true
     items: {type: string}
   results_dir: {type: string}
-  cases_per_job:
+  max_cases_per_job:
     type: integer
     minimum: 1
-    description: how many speeds one Snakemake job simulates (outputs stay one file per case)
+    description: "the simulation jobs hold the cases of one fidelity and speed (every design, variant and ablation case); a group of more cases is split into equal parts of at most this many (outputs stay one file per case). Default 64; the slurm profile sets 24 (docs/cluster.md)"
