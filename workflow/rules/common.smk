@@ -43,9 +43,18 @@ wildcard_constraints:
 
 
 # Every invocation (not dry runs) is recorded in the tracking store, {results_dir}/tracking.sqlite;
-# the jobs record their cases in it (thesis_repro.storage.tracking).
+# the head node loads the run records the jobs write beside their case files (thesis_repro.storage.tracking).
+def tracked_results():
+    """Where the head node sees the results (and the jobs' run records): RESULTS, or RESULTS
+    below the prefix of the file-system storage plugin (--default-storage-provider fs)."""
+    settings = workflow.storage_settings
+    if settings.default_storage_provider == "fs" and settings.default_storage_prefix:
+        return os.path.join(settings.default_storage_prefix, RESULTS)
+    return RESULTS
+
+
 onstart:
-    tracking.workflow_started(SETTINGS, log)
+    tracking.workflow_started(SETTINGS, log, tracked_results())
 
 onsuccess:
     tracking.workflow_finished("ok", log)
