@@ -10,6 +10,9 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 
 
+localrules: all
+
+
 rule all:
     input:
         ALL_RUNS,
