@@ -25,6 +25,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from thesis_repro.config.design_grid import grid_designs
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_types
 
@@ -216,6 +217,12 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None) -
     fidelities = with_absorber_switch_defaults(read_yaml(fidelities_file))
     validate_against_schema(fidelities, "fidelities", str(fidelities_file))
     designs = _read_designs(sources["designs"])
+    if "design_grid" in config:
+        grid = grid_designs(config["design_grid"], designs, source)
+        for name, entry in grid.items():
+            validate_design(name, entry, f"{source}: design_grid")
+        designs = {**designs, **grid}
+        config = {**config, "designs": [*config["designs"], *(n for n in grid if n not in config["designs"])]}
     for name, fidelity in fidelities.items():
         _check_fidelity(name, fidelity, model, str(fidelities_file))
     for name in config["designs"]:

@@ -33,3 +33,16 @@ properties:
     type: integer
     minimum: 1
     description: "the simulation jobs hold the cases of one fidelity and speed (every design, variant and ablation case); a group of more cases is split into equal parts of at most this many (outputs stay one file per case). Default 64; the slurm profile sets 24 (docs/cluster.md)"
+  design_grid:
+    type: object
+    additionalProperties: false
+    required: [base, name, parameters]
+    description: "a parameter study: every combination of the parameter values, each a design {name}_{i}_{j} built from the base design, added to designs (thesis_repro.config.design_grid)"
+    properties:
+      base: {type: string, minLength: 1, description: "a design of the designs files"}
+      name: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_]*$", description: "prefix of the generated design names"}
+      parameters:
+        type: object
+        minProperties: 1
+        description: "parameter -> list of values, each in the parameter's unit (in, lbf, s)"
+        additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: number}}
