@@ -9,8 +9,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
 from thesis_repro.scheduling import case_batches, max_cases_per_job, workflow_cases
-from thesis_repro.storage.layout import record_path
+from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage import tracking
+from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
 from thesis_repro.studies.settings import REPORT_SETTINGS_FILE, load_report_settings
 
 try:
@@ -36,6 +37,14 @@ def case_outputs(files):
 
 
 ALL_RUNS = case_outputs(WORKFLOW_CASES.cases)
+
+
+def ablation_tables(switch):
+    """The runs file and table files the ablation of ``switch`` writes beside its diff."""
+    plan = WORKFLOW_CASES.ablation_plans[switch]
+    root = f"{RESULTS}/ablation/{switch}"
+    return [f"{root}/{ABLATION_RUNS_FILE}"] + [str(p) for design in ablation_files_by_design(plan)
+                                                for p in design_table_paths(f"{root}/tables/{plan.fidelity}", design)]
 
 wildcard_constraints:
     fidelity="|".join(SETTINGS["fidelities"]),

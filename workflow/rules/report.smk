@@ -3,7 +3,6 @@
 # (results/ablation/{switch}/), the elastomer divergence evidence (results/findings/), and
 # the analyses beyond the thesis (results/beyond/). What they compute is config/report.yaml
 # (REPORT_SETTINGS, loaded in common.smk).
-from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
 from thesis_repro.report.build import template_files
 
 # the extra runs cover the designs and speeds the workflow runs (all of them for config/config.yaml)
@@ -22,14 +21,6 @@ wildcard_constraints:
 
 # The ablation's cases are simulated with the workflow's other cases (simulate.smk); one job per
 # switch then tabulates and diffs them.
-def ablation_tables(switch):
-    """The runs file and table files the ablation of ``switch`` writes beside its diff."""
-    plan = WORKFLOW_CASES.ablation_plans[switch]
-    root = f"{RESULTS}/ablation/{switch}"
-    return [f"{root}/{ABLATION_RUNS_FILE}"] + [str(p) for design in ablation_files_by_design(plan)
-                                                for p in design_table_paths(f"{root}/tables/{plan.fidelity}", design)]
-
-
 for switch in ABLATION_SWITCHES:
 
     rule:

@@ -17,8 +17,9 @@ for batch in CASE_BATCHES:
             cases_sha256=batch.fingerprint,  # re-run the speed's cases when a case's configuration changes
         threads: 1  # the kernel is single-threaded; two jobs share the two cores under -j2
         resources:
-            # peak RSS of a simulation job: 290-310 MB measured (/usr/bin/time -v, 1-40 cases; the
-            # result arrays of a case are ~1.3 MB), with headroom for the lane-batched solver
+            # measured peak RSS (/usr/bin/time -v): the job's script 280 MB for 1 and for 12 cases,
+            # 312 MB for a full 4096-sample case, plus Snakemake inside the allocation 300 MB;
+            # the rest is headroom for the lane-batched solver
             mem_mb=1000,
             # the batch's RK4 step bound at 2 µs/step (3x the measured 0.67) + 60 s start-up
             runtime=batch_runtime_minutes(batch),

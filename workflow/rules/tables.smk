@@ -32,7 +32,7 @@ rule design_tables:
         files=lambda wildcards: TABLE_FILES[wildcards.fidelity],
     threads: 1
     resources:
-        mem_mb=1000,  # measured: see docs/cluster.md
+        mem_mb=1000,  # Snakemake 300 MB + the job's script ~300 MB (as measured for a simulation job)
         runtime=15,
     log:
         f"{RESULTS}/logs/tables/{{fidelity}}.log",
