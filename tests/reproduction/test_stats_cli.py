@@ -98,3 +98,14 @@ def test_stats_of_an_incomplete_window(run_file, tmp_path, capsys):
     assert main(["stats", str(path)]) == 2
     assert "window did not fill" in capsys.readouterr().err
     assert np.isnan(run_statistics(path).statistics["sum_10"])
+
+
+def test_stats_of_a_diverged_case(make_case, tmp_path, capsys):
+    """The workflow's status-only file of a diverged case: a one-line answer with its error."""
+    from thesis_repro.execution import run_cases
+
+    path = tmp_path / "elastomer_1_3000.nc"
+    run_cases([make_case("elastomer_1", 3000, "thesis")], [path], records=True)
+    assert main(["stats", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "the case diverged" in err and "at step" in err and "Traceback" not in err
