@@ -16,14 +16,14 @@ GRID = {"base": "roller_1", "name": "map", "parameters": {"ODR": [0.748, 0.744],
 
 def test_a_coarse_roller_map_runs_through_the_workflow(tmp_path):
     wf.small_config(tmp_path, designs=["free_end"], design_grid=GRID, speeds_rpm=[6000, 5000],
-                    fidelities=["corrected"])
+                    fidelities=["thesis"])
     designs = [f"map_{i}_{j}" for i in range(2) for j in range(2)]
-    tables = [f"results/tables/corrected/{design}.csv" for design in designs]
+    tables = [f"results/tables/thesis/{design}.csv" for design in designs]
     done = wf.run(tmp_path, "-j2", targets=tables)
     assert done.returncode == 0, done.stderr[-3000:]
     for i, odr in enumerate(GRID["parameters"]["ODR"]):
         for j, viscous in enumerate(GRID["parameters"]["viscous"]):
-            with xr.open_dataset(tmp_path / f"results/runs/corrected/map_{i}_{j}/5000.nc") as case:
+            with xr.open_dataset(tmp_path / f"results/runs/thesis/map_{i}_{j}/5000.nc") as case:
                 assert (case.attrs["design_ODR"], case.attrs["design_viscous"]) == (odr, viscous)
                 assert case.attrs["status"] == "ok"
     rows = [list(csv.DictReader((tmp_path / table).open())) for table in tables]
