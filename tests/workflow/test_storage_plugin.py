@@ -10,6 +10,7 @@ import shutil
 import pytest
 
 import helpers.workflow as wf
+from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.storage.tracking import Store
 
 pytestmark = pytest.mark.slow
@@ -30,10 +31,12 @@ def test_the_workflow_runs_through_a_storage_plugin(tmp_path, tmp_path_factory):
     assert done.returncode == 0, done.stderr[-3000:]
     assert not (tmp_path / "results" / "runs").exists()  # everything went through the storage
     wf.assert_identical(wf.results(store), expected)
-    tables = wf.run(reference_dir, "-j2", targets=TABLES)  # the same tables from the plain run
-    assert tables.returncode == 0, tables.stderr[-3000:]
+    plain = tmp_path / "plain" / "results"  # the tables of the plain run's case files (the reference is shared)
+    shutil.copytree(reference_dir / "results" / "runs", plain / "runs")
+    for fidelity in wf.FIDELITIES:
+        write_tables(plain, fidelity, {wf.DESIGN: [f"runs/{fidelity}/{wf.DESIGN}/{rpm}.nc" for rpm in wf.SPEEDS]})
     for table in TABLES:
-        assert (store / table).read_text() == (reference_dir / table).read_text(), table
+        assert (store / table).read_text() == (plain.parent / table).read_text(), table
     # the head node loaded the jobs' run records from the storage
     runs = Store(store / "results" / "tracking.sqlite").runs()
     assert sorted(run["status"] for run in runs) == ["ok"] * len(wf.TARGETS)
