@@ -12,7 +12,7 @@ from thesis_repro.solver.batch import COMPILE_SECONDS
 from thesis_repro.solver.simulate import divergence_error, simulate_many
 from thesis_repro.solver.window import check_window
 from thesis_repro.storage.layout import record_path, rpm_label
-from thesis_repro.storage.netcdf import result_dataset, write_atomic
+from thesis_repro.storage.netcdf import diverged_dataset, result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
 from thesis_repro.storage.tracking import check_analysis_settings, track
 
@@ -37,22 +37,23 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
 
 def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False,
               allow_incomplete: bool = False) -> list[Path]:
-    """Simulate the cases together (:func:`thesis_repro.solver.simulate.simulate_many`: lane
-    batches, one trajectory for cases that differ only in their window) and write each one
+    """Simulate the cases of one job together (:func:`thesis_repro.solver.simulate.simulate_many`:
+    lane batches, one trajectory for cases that differ only in their window) and write each one
     atomically to the matching output path.
 
-    Prints one progress line per case to ``log`` (default: the current ``sys.stderr``).
-    With a tracking ``store`` (:class:`thesis_repro.storage.tracking.Store`, e.g. the one
-    ``$THESIS_REPRO_TRACKING_DB`` names for a local run) each case is recorded in it as it runs,
-    with its status, timings, output hash and band statistics.
+    Prints progress lines to ``log`` (default: the current ``sys.stderr``): the integration of
+    the batch (its compile time apart), then one line per case. With a tracking ``store``
+    (:class:`thesis_repro.storage.tracking.Store`, e.g. the one ``$THESIS_REPRO_TRACKING_DB``
+    names for a local run) each case is recorded in it, with its status, timings, output hash
+    and band statistics.
 
-    Without ``records`` a diverged case raises
-    :class:`~thesis_repro.errors.DivergenceError` and writes nothing. With ``records``
-    (the workflow) every case also gets its run record ``{rpm}.json``
-    (:func:`thesis_repro.storage.run_records.write_run_record`) carrying its tracked run
-    (``tracking``, loaded into the store by the head node:
-    :mod:`thesis_repro.storage.tracking.records`); a diverged case gets only the record, with
-    the error, and the remaining cases still run. Returns the NetCDF files written.
+    Without ``records`` a diverged case raises :class:`~thesis_repro.errors.DivergenceError`
+    and writes nothing. With ``records`` (the workflow) every case also gets its run record
+    ``{rpm}.json`` (:func:`thesis_repro.storage.run_records.write_run_record`) carrying its
+    tracked run (``tracking``, loaded into the store by the head node:
+    :mod:`thesis_repro.storage.tracking.records`); a diverged case gets a status-only case file
+    (:func:`thesis_repro.storage.netcdf.diverged_dataset`) and its record, with the error, and
+    the remaining cases still run. Returns the case files written.
 
     A case whose output window cannot fill is rejected before any case runs
     (:func:`~thesis_repro.solver.window.check_window`), and a run that still ends with an
@@ -91,9 +92,12 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
         except DivergenceError as error:
             if not records:
                 raise
-            write_run_record(record_path(output), case, "diverged", error=str(error), step=error.step,
-                             time_s=error.time_s, t_skip=case["solver"]["t_skip"], tracking=run.record())
-            print(f"{label}: DIVERGED: {error}; no NetCDF written", file=log, flush=True)
+            write_atomic(diverged_dataset(case, error), output)
+            write_run_record(record_path(output), case, "diverged", netcdf=Path(output).name, error=str(error),
+                             step=error.step, time_s=error.time_s, t_skip=case["solver"]["t_skip"],
+                             tracking=run.record())
+            print(f"{label}: DIVERGED: {error}; status-only case file written", file=log, flush=True)
+            written.append(Path(output))
             continue
         for note in result.notes:
             if (case["design"], case["fidelity"], note) not in noted:
@@ -105,14 +109,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
                              tracking=run.record())
         print(f"{label}: {result.n_steps} steps, kernel {result.wall_time_s:.1f} s ({result.us_per_step:.3f} us/step) "
-              f"-> {output}"
-              + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
+              f"-> {output}" + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
               file=log, flush=True)
         written.append(Path(output))
     return written
-
-
-
-
-
-

@@ -8,42 +8,44 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
-from thesis_repro.storage.layout import design_table_paths
-from thesis_repro.storage.layout import record_path
-from thesis_repro.storage.layout import run_file
+from thesis_repro.scheduling import case_batches, max_cases_per_job, workflow_cases
+from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage import tracking
+from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
+from thesis_repro.studies.settings import load_report_settings, report_settings_file
 
 try:
     SETTINGS = load_workflow_config(config, command_line=workflow.config_settings.config)
     tracking.check_workflow(SETTINGS)  # every case's window and analysis settings, before any job
+    REPORT_SETTINGS = load_report_settings(SETTINGS)  # the config's report_settings (default config/report.yaml)
+    REPORT_SETTINGS_FILE = str(report_settings_file(SETTINGS))
+    # every case the workflow simulates (plain, the published tables' variants, the ablation),
+    # by case file relative to RESULTS, and the jobs that simulate them (thesis_repro.scheduling)
+    WORKFLOW_CASES = workflow_cases(SETTINGS, REPORT_SETTINGS)
+    CASE_BATCHES = case_batches(WORKFLOW_CASES.cases, max_cases_per_job(SETTINGS))
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 
 RESULTS = SETTINGS.get("results_dir", "results")
-CASES_PER_JOB = SETTINGS.get("cases_per_job", 5)
-SPEED_CHUNKS = [SETTINGS["speeds_rpm"][i:i + CASES_PER_JOB]
-                for i in range(0, len(SETTINGS["speeds_rpm"]), CASES_PER_JOB)]
+RUN_PLAN = WORKFLOW_CASES.run_plan
 
 
-def run_record(fidelity, design, rpm):
-    """results/runs/{fidelity}/{design}/{rpm}.json: the run record of a case, which the rules
-    track (the case file {rpm}.nc is written beside it, except for a diverged case)."""
-    return str(record_path(f"{RESULTS}/{run_file(fidelity, design, rpm)}"))
+def case_outputs(files):
+    """The case files ({rpm}.nc) and then their run records ({rpm}.json) of case files
+    relative to RESULTS: what a simulation job writes, every file declared."""
+    case_files = [f"{RESULTS}/{file}" for file in files]
+    return case_files + [str(record_path(file)) for file in case_files]
 
 
-def table_outputs(fidelity):
-    """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
-    return [str(p) for design in SETTINGS["designs"]
-            for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
+ALL_RUNS = case_outputs(WORKFLOW_CASES.cases)
 
 
-def ablation_records(switch, paths):
-    """The run records ({rpm}.json) of ablation case files (relative to the switch's directory)."""
-    return [str(record_path(f"{RESULTS}/ablation/{switch}/{path}")) for path in paths]
-
-
-ALL_RUNS = [run_record(f, d, rpm) for f in SETTINGS["fidelities"] for d in SETTINGS["designs"]
-            for rpm in SETTINGS["speeds_rpm"]]
+def ablation_tables(switch):
+    """The runs file and table files the ablation of ``switch`` writes beside its diff."""
+    plan = WORKFLOW_CASES.ablation_plans[switch]
+    root = f"{RESULTS}/ablation/{switch}"
+    return [f"{root}/{ABLATION_RUNS_FILE}"] + [str(p) for design in ablation_files_by_design(plan)
+                                                for p in design_table_paths(f"{root}/tables/{plan.fidelity}", design)]
 
 wildcard_constraints:
     fidelity="|".join(SETTINGS["fidelities"]),
@@ -51,9 +53,18 @@ wildcard_constraints:
 
 
 # Every invocation (not dry runs) is recorded in the tracking store, {results_dir}/tracking.sqlite;
-# the jobs record their cases in it (thesis_repro.storage.tracking).
+# the head node loads the run records the jobs write beside their case files (thesis_repro.storage.tracking).
+def tracked_results():
+    """Where the head node sees the results (and the jobs' run records): RESULTS, or RESULTS
+    below the prefix of the file-system storage plugin (--default-storage-provider fs)."""
+    settings = workflow.storage_settings
+    if settings.default_storage_provider == "fs" and settings.default_storage_prefix:
+        return os.path.join(settings.default_storage_prefix, RESULTS)
+    return RESULTS
+
+
 onstart:
-    tracking.workflow_started(SETTINGS, log)
+    tracking.workflow_started(SETTINGS, log, tracked_results())
 
 onsuccess:
     tracking.workflow_finished("ok", log)

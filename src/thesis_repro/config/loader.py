@@ -25,6 +25,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from thesis_repro.config.design_grid import grid_designs
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_types
 
@@ -61,15 +62,19 @@ def absorber_switches() -> dict:
 
 
 @functools.lru_cache(maxsize=None)
-def _schema_file(name: str) -> object:
-    """The parsed schema file ``{name}.schema.yaml`` (read once per process: parsing the YAML
-    took 50 ms per case validation; callers get a deep copy, see :func:`_schema`)."""
-    return read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
+def _parsed_schema(path: Path, mtime_ns: int) -> dict:
+    return read_yaml(path)
+
+
+def read_schema(path: Path) -> dict:
+    """A schema file, parsed once per process (and again when it changes): the workflow
+    validates hundreds of case configurations while Snakemake reads it. A fresh copy each call."""
+    return copy.deepcopy(_parsed_schema(path, path.stat().st_mtime_ns))
 
 
 def fidelity_schema() -> dict:
     """The fidelities schema with the absorber types' switches added to its switch section."""
-    schema = copy.deepcopy(_schema_file("fidelities"))
+    schema = read_schema(SCHEMA_DIR / "fidelities.schema.yaml")
     section = schema["additionalProperties"]["properties"]["switches"]
     for name, switch in absorber_switches().items():
         section["properties"][name] = switch.schema()
@@ -78,7 +83,7 @@ def fidelity_schema() -> dict:
 
 
 def _schema(name: str) -> dict:
-    return fidelity_schema() if name == "fidelities" else copy.deepcopy(_schema_file(name))
+    return fidelity_schema() if name == "fidelities" else read_schema(SCHEMA_DIR / f"{name}.schema.yaml")
 
 
 def with_absorber_switch_defaults(fidelities: object) -> object:
@@ -257,6 +262,12 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
     fidelities = with_absorber_switch_defaults(read_yaml(fidelities_file))
     validate_against_schema(fidelities, "fidelities", str(fidelities_file))
     designs = _read_designs(sources["designs"])
+    if "design_grid" in config:
+        grid = grid_designs(config["design_grid"], designs, source)
+        for name, entry in grid.items():
+            validate_design(name, entry, f"{source}: design_grid")
+        designs = {**designs, **grid}
+        config = {**config, "designs": [*config["designs"], *(n for n in grid if n not in config["designs"])]}
     for name, fidelity in fidelities.items():
         _check_fidelity(name, fidelity, model, str(fidelities_file))
     for name in config["designs"]:

@@ -17,6 +17,13 @@ from thesis_repro.config.loader import DEFAULTS_DIR
 #: The diff against the published tables, relative to the results directory (Markdown, JSON).
 DIFF_MARKDOWN = "diff.md"
 DIFF_JSON = "diff.json"
+#: RK4 against the exact steady state (the analyses beyond the thesis), relative to the results directory.
+AGREEMENT_FILE = "beyond/agreement.nc"
+
+
+def ablation_diff_file(switch: str) -> str:
+    """The diff of the ablation of ``switch``, relative to the results directory."""
+    return f"ablation/{switch}/diff.json"
 
 
 def display_path(path: Path | str, results_dir: Path | str | None = None) -> str:
@@ -65,3 +72,15 @@ def design_table_paths(directory: Path | str, design: str) -> tuple[Path, Path, 
     """(rows CSV, peaks CSV, NetCDF) of ``design``'s table in ``directory``."""
     directory = Path(directory)
     return directory / f"{design}.csv", directory / f"{design}.peaks.csv", directory / f"{design}.nc"
+
+
+def results_root(path: Path | str, relative: Path | str) -> Path:
+    """The results directory that holds ``path`` as ``relative`` (``…/results`` for
+    ``…/results/tables/thesis/free_end.csv`` and ``tables/thesis/free_end.csv``): a job finds
+    the results directory from a file it declares, wherever Snakemake (or a storage plugin)
+    put that file, instead of being told a results prefix."""
+    path, relative = Path(path), Path(relative)
+    depth = len(relative.parts)
+    if path.parts[-depth:] != relative.parts:
+        raise ValueError(f"{path} is not the results file {relative}")
+    return Path(*path.parts[:-depth]) if len(path.parts) > depth else Path(".")
