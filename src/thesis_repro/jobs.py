@@ -25,6 +25,7 @@ from thesis_repro.storage.layout import (
     DIFF_MARKDOWN,
     ablation_diff_file,
     design_table_paths,
+    netcdf_path,
     record_path,
     results_root,
 )

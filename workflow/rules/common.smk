@@ -40,6 +40,12 @@ def case_outputs(files):
 ALL_RUNS = case_outputs(WORKFLOW_CASES.cases)
 
 
+def table_outputs(fidelity):
+    """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
+    return [str(p) for design in SETTINGS["designs"]
+            for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
+
+
 def ablation_tables(switch):
     """The runs file and table files the ablation of ``switch`` writes beside its diff."""
     plan = WORKFLOW_CASES.ablation_plans[switch]

@@ -36,7 +36,7 @@ def _file_statistics(path: Path):
     except StatisticsError as error:
         raise ConfigError(str(error)) from None
     if stats.status == "diverged":
-        raise ConfigError(f"{args.file}: the case diverged ({_diverged_error(args.file)}); no statistics")
+        raise ConfigError(f"{path}: the case diverged ({_diverged_error(path)}); no statistics")
     if stats.status != "ok":
         raise ConfigError(f"{path}: the run's window did not fill (status {stats.status}); no statistics")
     return stats
