@@ -6,13 +6,30 @@ Helper functions live in :mod:`helpers` (``tests/helpers/``), not here.
 from __future__ import annotations
 
 import copy
+import os
 import shutil
 
 import pytest
 import yaml
+from hypothesis import settings
 
 from thesis_repro.config.case import case_config
 from thesis_repro.config.loader import DEFAULTS_DIR, load_config
+
+#: Hypothesis profiles of the property tests: ``ci`` (``THESIS_REPRO_CI`` set, as .ci/run does)
+#: runs 300 examples per property, ``dev`` 50. Both are derandomized: the examples follow from
+#: each test's source alone, so a failure replays by running the test again (and Hypothesis
+#: prints the failing example and its ``@reproduce_failure`` blob).
+settings.register_profile("ci", max_examples=300, derandomize=True, deadline=None, print_blob=True)
+settings.register_profile("dev", max_examples=50, derandomize=True, deadline=None, print_blob=True)
+HYPOTHESIS_PROFILE = "ci" if os.environ.get("THESIS_REPRO_CI") else "dev"
+settings.load_profile(HYPOTHESIS_PROFILE)
+
+
+def pytest_report_header(config):
+    """Name the Hypothesis profile and its seed in the test report header."""
+    return (f"hypothesis profile {HYPOTHESIS_PROFILE!r}: {settings().max_examples} examples per property, "
+            f"derandomize=True (seed fixed by each test's source)")
 
 
 @pytest.fixture(scope="session")

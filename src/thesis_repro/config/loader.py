@@ -16,6 +16,8 @@ the entry and the field.
 
 from __future__ import annotations
 
+import copy
+import functools
 import importlib.resources
 import math
 from pathlib import Path
@@ -36,15 +38,31 @@ DEFAULT_DATA_FILES = {"model": DEFAULTS_DIR / "model.yaml", "fidelities": DEFAUL
 
 
 def read_yaml(path: Path) -> object:
-    """Parse a YAML file; a missing file or a syntax error raises :class:`ConfigError`."""
+    """Parse a YAML file; a missing file or a syntax error raises :class:`ConfigError`.
+
+    The package's own files (defaults and schemas, which do not change while it runs) are
+    parsed once per process (:func:`_shipped_yaml`); the caller gets its own copy.
+    """
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: configuration file not found")
+    if path.parent in (DEFAULTS_DIR, SCHEMA_DIR, DEFAULTS_DIR / "published"):
+        return copy.deepcopy(_shipped_yaml(path))
+    return _parse_yaml(path)
+
+
+def _parse_yaml(path: Path) -> object:
     try:
         with path.open() as handle:
             return yaml.safe_load(handle)
     except yaml.YAMLError as error:
         raise ConfigError(f"{path}: YAML syntax error: {error}") from None
+
+
+@functools.lru_cache(maxsize=None)
+def _shipped_yaml(path: Path) -> object:
+    """A file of the package, parsed once (do not modify the result: :func:`read_yaml` copies it)."""
+    return _parse_yaml(path)
 
 
 def absorber_switches() -> dict:
@@ -149,7 +167,7 @@ def validate_design(name: str, design: object, source: str) -> None:
         raise ConfigError(f"{where}: must be a mapping with a 'type' and its parameters")
     kind = design.get("type")
     types = absorber_types()
-    if kind not in types:
+    if not isinstance(kind, str) or kind not in types:
         raise ConfigError(f"{where}: field 'type': {kind!r} is not an absorber type; "
                           f"allowed: {', '.join(sorted(types))}")
     parameters = types[kind].PARAMETERS
@@ -241,6 +259,11 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
     key_sources = {key: f"snakemake --config {key}={value!r}" for key, value in (command_line or {}).items()}
     validate_against_schema(config, "config", source, key_sources)
     sources = {key: _data_files(config, key) for key in ("model", "fidelities", "designs")}
+    for key, files in sources.items():
+        for named in files:
+            if not named.is_file():
+                raise ConfigError(f"{key_sources.get(f'{key}_file', source)}: {key}_file: {named}: "
+                                  f"configuration file not found")
     model_file, fidelities_file = sources["model"][-1], sources["fidelities"][-1]
     model = read_yaml(model_file)
     validate_against_schema(model, "model", str(model_file))
