@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import sys
+import logging
 import time
 from pathlib import Path
 
@@ -14,6 +14,8 @@ from thesis_repro.storage.layout import record_path, rpm_label
 from thesis_repro.storage.netcdf import result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
 from thesis_repro.storage.tracking import check_analysis_settings, environment_store, track
+
+logger = logging.getLogger(__name__)
 
 
 def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None,
@@ -34,11 +36,12 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
     return cases
 
 
-def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False,
+def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records: bool = False,
               allow_incomplete: bool = False) -> list[Path]:
     """Simulate each case and write it atomically to the matching output path.
 
-    Prints one progress line per case to ``log`` (default: the current ``sys.stderr``).
+    Logs one progress line per case (logger ``thesis_repro.execution``, level INFO; a diverged
+    case at WARNING): the CLI and the Snakemake jobs send it to the terminal or the job's log.
     Each case is recorded in the tracking ``store`` (:class:`thesis_repro.storage.tracking.Store`;
     default: the one named by ``$THESIS_REPRO_TRACKING_DB``, none when it is unset) with its
     status, timings, output hash and band statistics.
@@ -59,11 +62,10 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     if not allow_incomplete:
         for case in cases:
             check_window(case)
-    log = sys.stderr if log is None else log
     written = []
     for index, (case, output) in enumerate(zip(cases, outputs, strict=True), start=1):
         label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
-        print(f"{label}: simulating ...", file=log, flush=True)
+        logger.info("%s: simulating ...", label)
         start = time.perf_counter()
         try:
             with track(store if store is not None else environment_store(), case, output) as run:
@@ -81,15 +83,14 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
                 raise
             write_run_record(record_path(output), case, "diverged", error=str(error), step=error.step,
                              time_s=error.time_s, t_skip=case["solver"]["t_skip"])
-            print(f"{label}: DIVERGED: {error}; no NetCDF written", file=log, flush=True)
+            logger.warning("%s: DIVERGED: %s; no NetCDF written", label, error)
             continue
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"])
-        print(f"{label}: {result.n_steps} steps, {result.us_per_step:.3f} us/step, "
-              f"{time.perf_counter() - start:.1f} s -> {output}"
-              + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
-              file=log, flush=True)
+        logger.info("%s: %d steps, %.3f us/step, %.1f s -> %s%s", label, result.n_steps, result.us_per_step,
+                    time.perf_counter() - start, output,
+                    "" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]")
         written.append(Path(output))
     return written
 

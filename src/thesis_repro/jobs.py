@@ -9,6 +9,8 @@ are the only ones that may import every layer.
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import sys
 from pathlib import Path
 
@@ -28,6 +30,28 @@ from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_datas
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
 
+logger = logging.getLogger(__name__)
+#: The package's logger: every module logs to a child of it (``logging.getLogger(__name__)``).
+PACKAGE_LOGGER = logging.getLogger("thesis_repro")
+
+
+@contextlib.contextmanager
+def package_logging(stream, level: int = logging.INFO):
+    """Send the package's log records of ``level`` and above to ``stream`` (plain messages)
+    while the block runs; the CLI (the terminal) and :func:`guarded_job` (a job's log file)
+    set their handlers with it."""
+    handler = logging.StreamHandler(stream)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    handler.setLevel(level)
+    previous = PACKAGE_LOGGER.level
+    PACKAGE_LOGGER.addHandler(handler)
+    PACKAGE_LOGGER.setLevel(min(level, previous) if previous else level)
+    try:
+        yield handler
+    finally:
+        PACKAGE_LOGGER.removeHandler(handler)
+        PACKAGE_LOGGER.setLevel(previous)
+
 
 def results_dir(snakemake_config: dict) -> str:
     """The workflow's results directory: ``results_dir`` of Snakemake's ``config`` (the shipped
@@ -44,9 +68,9 @@ def ablation_cases_job(snakemake_config: dict, switch: str, results_dir: str, pa
                        log_path: str) -> None:
     """Simulate some cases of the ablation of ``switch`` (``{results}/ablation/{switch}/runs/…``)."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
-        run_ablation_cases(config, settings, switch, results_dir, paths, log=log, store=workflow_store(config))
+        run_ablation_cases(config, settings, switch, results_dir, paths, store=workflow_store(config))
 
     guarded_job(log_path, work)
 
@@ -54,9 +78,9 @@ def ablation_cases_job(snakemake_config: dict, switch: str, results_dir: str, pa
 def ablation_diff_job(snakemake_config: dict, switch: str, results_dir: str, log_path: str) -> None:
     """Tabulate and diff the simulated ablation of ``switch`` (``{results}/ablation/{switch}/diff.json``)."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
-        print(f"wrote {write_ablation_diff(config, settings, switch, results_dir)}", file=log)
+        logger.info("wrote %s", write_ablation_diff(config, settings, switch, results_dir))
 
     guarded_job(log_path, work)
 
@@ -64,10 +88,10 @@ def ablation_diff_job(snakemake_config: dict, switch: str, results_dir: str, log
 def divergence_job(snakemake_config: dict, output: str, log_path: str) -> None:
     """The elastomer divergence evidence as JSON."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         write_divergence_evidence(config, settings.divergence_speeds, output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -75,12 +99,12 @@ def divergence_job(snakemake_config: dict, output: str, log_path: str) -> None:
 def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, log_path: str) -> None:
     """The modal table and the Campbell diagram of every workflow design."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         write_atomic(modes_dataset(config, config["designs"], settings.modes_rpm, settings.n_modes), modes_output)
         write_atomic(campbell_dataset(config, config["designs"], settings.campbell_rpm, settings.n_modes),
                      campbell_output)
-        print(f"wrote {modes_output}, {campbell_output}", file=log)
+        logger.info("wrote %s, %s", modes_output, campbell_output)
 
     guarded_job(log_path, work)
 
@@ -88,10 +112,10 @@ def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, l
 def agreement_job(snakemake_config: dict, results_dir: str, output: str, log_path: str) -> None:
     """RK4 against the exact steady state for every corrected workflow run."""
 
-    def work(log):
+    def work():
         config, _ = _configurations(snakemake_config)
         write_atomic(agreement_dataset(config, results_dir, config["designs"]), output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -99,10 +123,10 @@ def agreement_job(snakemake_config: dict, results_dir: str, output: str, log_pat
 def sweep_job(snakemake_config: dict, design: str, output: str, log_path: str) -> None:
     """The dense frequency-domain sweep of ``design``."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         write_atomic(sweep(config, design, settings.sweep_rpm, max_order=settings.sweep_max_order), output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -110,12 +134,12 @@ def sweep_job(snakemake_config: dict, design: str, output: str, log_path: str) -
 def tuning_job(snakemake_config: dict, design: str, output: str, log_path: str) -> None:
     """The tuned ``design`` for every speed range of the report configuration."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         dataset = tuning_dataset(config, design, settings.tuning_designs[design], settings.tuning_ranges,
                                  settings.tuning_n_speeds, settings.tuning_max_evaluations)
         write_atomic(dataset, output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -123,27 +147,27 @@ def tuning_job(snakemake_config: dict, design: str, output: str, log_path: str) 
 def report_job(snakemake_config: dict, results_dir: str, output: str, log_path: str) -> None:
     """``reports/index.html``."""
 
-    def work(log):
+    def work():
         config = load_workflow_config(snakemake_config)
         build_report(config, Path(results_dir), Path(output))
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
 
 def guarded_job(log_path: str, work) -> None:
-    """Run ``work(log)`` for a Snakemake job with its log file open.
+    """Run ``work()`` for a Snakemake job with the package's log records going to its log file
+    (level INFO: the progress lines) and its errors also to stderr (:func:`package_logging`).
 
     A configuration error, a bad value, a run whose window did not fill or a tracking-store
-    problem ends the process with exit status 1 and a one-line message in the log and on stderr instead of a traceback.
+    problem ends the process with exit status 1 and a one-line message in the log and on
+    stderr instead of a traceback.
     """
-    with open(log_path, "w") as log:
+    with open(log_path, "w") as log, package_logging(log), package_logging(sys.stderr, logging.ERROR):
         try:
-            work(log)
+            work()
         except (ConfigError, DivergenceError, ValueError, TrackingError, WindowIncompleteError) as error:
-            message = f"thesis-repro: {type(error).__name__}: {error}"
-            print(message, file=log)
-            print(message, file=sys.stderr)
+            logger.error("thesis-repro: %s: %s", type(error).__name__, error)
             raise SystemExit(1) from None
 
 
@@ -155,10 +179,10 @@ def run_job(snakemake_config: dict, design: str, fidelity: str, speeds, records,
     the job goes on (:func:`run_cases`); other errors end it as :func:`guarded_job` says.
     """
 
-    def work(log):
+    def work():
         config = load_workflow_config(snakemake_config)
         cases = prepare_cases(config, design, fidelity, speeds)
-        run_cases(cases, [netcdf_path(r) for r in records], log=log, store=workflow_store(config), records=True)
+        run_cases(cases, [netcdf_path(r) for r in records], store=workflow_store(config), records=True)
 
     guarded_job(log_path, work)
 
@@ -171,27 +195,27 @@ def run_variant_job(snakemake_config: dict, paths: list[str], outputs: list[str]
     same order; errors as in :func:`thesis_repro.jobs.guarded_job`.
     """
 
-    def work(log):
+    def work():
         plan = build_plan(load_workflow_config(snakemake_config))
         unknown = [p for p in paths if p not in plan.variants]
         if unknown:
             raise ConfigError(f"not variant files of {plan.source}: {', '.join(unknown)}")
-        run_cases([plan.variants[p] for p in paths], [netcdf_path(r) for r in outputs], log=log, records=True)
+        run_cases([plan.variants[p] for p in paths], [netcdf_path(r) for r in outputs], records=True)
 
     guarded_job(log_path, work)
 
 
 def tables_job(snakemake_config: dict, results_dir: str, fidelity: str, files_by_design: dict, log_path: str) -> None:
     """The band-statistics tables of one fidelity (``{results}/tables/{fidelity}/``)."""
-    guarded_job(log_path, lambda log: write_tables(results_dir, fidelity, dict(files_by_design)))
+    guarded_job(log_path, lambda: write_tables(results_dir, fidelity, dict(files_by_design)))
 
 
 def diff_job(snakemake_config: dict, results_dir: str, markdown: str, json_path: str, log_path: str) -> None:
     """The diff against the published tables: ``{results}/diff.md`` and ``diff.json``."""
 
-    def work(log):
+    def work():
         diff = compute_diff(load_workflow_config(snakemake_config), results_dir)
         write_diff_reports(diff, markdown, json_path)
-        print(f"diff: exit code {diff.exit_code}", file=log)
+        logger.info("diff: exit code %s", diff.exit_code)
 
     guarded_job(log_path, work)

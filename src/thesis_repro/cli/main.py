@@ -10,11 +10,13 @@ fill with exit status 4; never with a traceback.
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from pathlib import Path
 
 from thesis_repro.cli import cases, report, results, runs
 from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError, WindowIncompleteError
+from thesis_repro.jobs import package_logging
 
 EXIT_CONFIG = 2
 EXIT_DIVERGED = 3
@@ -31,6 +33,11 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``thesis-repro``."""
     parser = argparse.ArgumentParser(prog="thesis-repro", description="The thesis-repro command line: reproduces "
                                      "W. S. Pope (1997), crankshaft bending vibration absorbers.")
+    loudness = parser.add_mutually_exclusive_group()
+    loudness.add_argument("-q", "--quiet", action="store_const", dest="log_level", const=logging.WARNING,
+                          default=logging.INFO, help="print only warnings and errors (no progress lines)")
+    loudness.add_argument("-v", "--verbose", action="store_const", dest="log_level", const=logging.DEBUG,
+                          help="print debugging messages too")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in (cases, results, runs, report):
         module.add_commands(commands, _add_config_argument)
@@ -41,7 +48,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``thesis-repro`` console script and of ``python -m thesis_repro``."""
     args = build_parser().parse_args(argv)
     try:
-        return args.handler(args)
+        with package_logging(sys.stderr, args.log_level):  # progress lines of the library: the terminal
+            return args.handler(args)
     except (ConfigError, PublishedTableError, TrackingError) as error:
         print(f"thesis-repro: error: {error}", file=sys.stderr)
         return EXIT_CONFIG

@@ -59,7 +59,7 @@ def _parse_yaml(path: Path) -> object:
         raise ConfigError(f"{path}: YAML syntax error: {error}") from None
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _shipped_yaml(path: Path) -> object:
     """A file of the package, parsed once (do not modify the result: :func:`read_yaml` copies it)."""
     return _parse_yaml(path)

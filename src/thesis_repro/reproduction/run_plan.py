@@ -35,10 +35,6 @@ from thesis_repro.reproduction.published import DESIGNS, STATISTICS
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.layout import rpm_label, run_file
 
-# thesis_repro.execution is imported where it is used: run_cases binds sys.stderr as its default
-# log when the module is imported, and importing it here (at test collection) would bind
-# pytest's capture stream instead of the one a test's capsys installs later.
-
 __all__ = [
     "KINDS",
     "RUNS_FILE",

@@ -128,14 +128,14 @@ def ablation_case_jobs(config: dict, settings: ReportSettings, switch: str,
 
 
 def run_ablation_cases(config: dict, settings: ReportSettings, switch: str, results_dir: Path | str,
-                       paths: list[str], log=None, store=None) -> list[Path]:
+                       paths: list[str], store=None) -> list[Path]:
     """Simulate the ablation cases ``paths`` of ``switch`` (case files relative to its directory)."""
     _, plan, _ = ablation_plan(config, settings, switch)
     unknown = [p for p in paths if p not in plan.variants]
     if unknown:
         raise ConfigError(f"not case files of the ablation of {switch!r}: {', '.join(unknown)}")
     root = ablation_directory(results_dir, switch)
-    return run_cases([plan.variants[p] for p in paths], [root / p for p in paths], log=log, store=store, records=True)
+    return run_cases([plan.variants[p] for p in paths], [root / p for p in paths], store=store, records=True)
 
 
 def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, results_dir: Path | str) -> Path:

@@ -4,6 +4,7 @@ invocations (Snakemake ``onstart`` / ``onsuccess`` / ``onerror``).
 
 from __future__ import annotations
 
+import logging
 import os
 import sys
 import time
@@ -12,6 +13,8 @@ from pathlib import Path
 from thesis_repro.errors import TrackingError
 from thesis_repro.storage.tracking.analysis import case_metrics
 from thesis_repro.storage.tracking.store import DB_ENV, INVOCATION_ENV, Store, data_sha256, default_db_path, file_sha256
+
+logger = logging.getLogger(__name__)
 
 # --------------------------------------------------------------------------------------------
 # Tracking one case (used by thesis_repro.execution.run_cases)
@@ -59,8 +62,7 @@ class CaseRun:
             try:
                 self.store.fail_run(self.run_id, error, time.perf_counter() - self._start)
             except (TrackingError, KeyboardInterrupt) as problem:  # never hide the original error
-                print(f"thesis-repro: warning: could not record run {self.run_id} as stopped: {problem}",
-                      file=sys.stderr)
+                logger.warning("thesis-repro: warning: could not record run %s as stopped: %s", self.run_id, problem)
         return False
 
 
