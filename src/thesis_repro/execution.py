@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import sys
+import logging
 import time
 from pathlib import Path
 
@@ -15,6 +15,8 @@ from thesis_repro.storage.layout import record_path, rpm_label
 from thesis_repro.storage.netcdf import diverged_dataset, result_dataset, write_atomic
 from thesis_repro.storage.run_records import write_run_record
 from thesis_repro.storage.tracking import check_analysis_settings, track
+
+logger = logging.getLogger(__name__)
 
 
 def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None,
@@ -35,17 +37,18 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
     return cases
 
 
-def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None, records: bool = False,
+def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records: bool = False,
               allow_incomplete: bool = False) -> list[Path]:
     """Simulate the cases of one job together (:func:`thesis_repro.solver.simulate.simulate_many`:
     lane batches, one trajectory for cases that differ only in their window) and write each one
     atomically to the matching output path.
 
-    Prints progress lines to ``log`` (default: the current ``sys.stderr``): the integration of
-    the batch (its compile time apart), then one line per case. With a tracking ``store``
-    (:class:`thesis_repro.storage.tracking.Store`, e.g. the one ``$THESIS_REPRO_TRACKING_DB``
-    names for a local run) each case is recorded in it, with its status, timings, output hash
-    and band statistics.
+    Logs progress (logger ``thesis_repro.execution``, level INFO; a diverged case at WARNING):
+    the integration of the job's batches (its compile time apart), then one line per case; the
+    CLI and the Snakemake jobs send it to the terminal or the job's log. With a tracking
+    ``store`` (:class:`thesis_repro.storage.tracking.Store`, e.g. the one
+    ``$THESIS_REPRO_TRACKING_DB`` names for a local run) each case is recorded in it, with its
+    status, timings, output hash and band statistics.
 
     Without ``records`` a diverged case raises :class:`~thesis_repro.errors.DivergenceError`
     and writes nothing. With ``records`` (the workflow) every case also gets its run record
@@ -65,14 +68,13 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
     if not allow_incomplete:
         for case in cases:
             check_window(case)
-    log = sys.stderr if log is None else log
     start = time.perf_counter()
-    print(f"simulating {len(cases)} case(s) together (lane batches) ...", file=log, flush=True)
+    logger.info("simulating %d case(s) together (lane batches) ...", len(cases))
     compiled = len(COMPILE_SECONDS)
     results = simulate_many(cases)  # one integration per trajectory, lanes batched
     compile_s = sum(COMPILE_SECONDS[compiled:])
-    print(f"integrated {len(cases)} case(s) in {time.perf_counter() - start - compile_s:.1f} s "
-          f"(+ {compile_s:.1f} s compiling or loading the kernels)", file=log, flush=True)
+    logger.info("integrated %d case(s) in %.1f s (+ %.1f s compiling or loading the kernels)", len(cases),
+                time.perf_counter() - start - compile_s, compile_s)
     written = []
     noted: set[tuple[str, str, str]] = set()  # each design change is said once per call
     for index, (case, output, result) in enumerate(zip(cases, outputs, results, strict=True), start=1):
@@ -96,20 +98,20 @@ def run_cases(cases: list[dict], outputs: list[Path | str], log=None, store=None
             write_run_record(record_path(output), case, "diverged", netcdf=Path(output).name, error=str(error),
                              step=error.step, time_s=error.time_s, t_skip=case["solver"]["t_skip"],
                              tracking=run.record())
-            print(f"{label}: DIVERGED: {error}; status-only case file written", file=log, flush=True)
+            logger.warning("%s: DIVERGED: %s; status-only case file written", label, error)
             written.append(Path(output))
             continue
         for note in result.notes:
             if (case["design"], case["fidelity"], note) not in noted:
                 noted.add((case["design"], case["fidelity"], note))
-                print(f"note: design {case['design']} ({case['fidelity']} fidelity) does not run as designed: "
-                      f"{note}", file=log, flush=True)
+                logger.warning("note: design %s (%s fidelity) does not run as designed: %s", case["design"],
+                               case["fidelity"], note)
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
                              tracking=run.record())
-        print(f"{label}: {result.n_steps} steps, kernel {result.wall_time_s:.1f} s ({result.us_per_step:.3f} us/step) "
-              f"-> {output}" + ("" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]"),
-              file=log, flush=True)
+        logger.info("%s: %d steps, kernel %.1f s (%.3f us/step) -> %s%s", label, result.n_steps, result.wall_time_s,
+                    result.us_per_step, output,
+                    "" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]")
         written.append(Path(output))
     return written

@@ -9,6 +9,8 @@ are the only ones that may import every layer.
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import sys
 from pathlib import Path
 
@@ -42,6 +44,28 @@ from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.forensics import forensics_directory, load_spaces, run_forensic_cases, write_forensics
 from thesis_repro.studies.settings import load_report_settings
 
+logger = logging.getLogger(__name__)
+#: The package's logger: every module logs to a child of it (``logging.getLogger(__name__)``).
+PACKAGE_LOGGER = logging.getLogger("thesis_repro")
+
+
+@contextlib.contextmanager
+def package_logging(stream, level: int = logging.INFO):
+    """Send the package's log records of ``level`` and above to ``stream`` (plain messages)
+    while the block runs; the CLI (the terminal) and :func:`guarded_job` (a job's log file)
+    set their handlers with it."""
+    handler = logging.StreamHandler(stream)
+    handler.setFormatter(logging.Formatter("%(message)s"))
+    handler.setLevel(level)
+    previous = PACKAGE_LOGGER.level
+    PACKAGE_LOGGER.addHandler(handler)
+    PACKAGE_LOGGER.setLevel(min(level, previous) if previous else level)
+    try:
+        yield handler
+    finally:
+        PACKAGE_LOGGER.removeHandler(handler)
+        PACKAGE_LOGGER.setLevel(previous)
+
 
 def results_dir(snakemake_config: dict) -> str:
     """The workflow's results directory: ``results_dir`` of Snakemake's ``config`` (the shipped
@@ -58,10 +82,10 @@ def ablation_diff_job(snakemake_config: dict, switch: str, output: str, log_path
     """Tabulate and diff the simulated ablation of ``switch``; ``output`` is its
     ``{results}/ablation/{switch}/diff.json`` (the results directory is found from it)."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         results_dir = results_root(output, ablation_diff_file(switch))
-        print(f"wrote {write_ablation_diff(config, settings, switch, results_dir)}", file=log)
+        logger.info("%s", f"wrote {write_ablation_diff(config, settings, switch, results_dir)}")
 
     guarded_job(log_path, work)
 
@@ -70,11 +94,11 @@ def forensics_cases_job(snakemake_config: dict, results_dir: str, records: list[
     """Simulate the cases of the forensic search whose run records are ``records``
     (``{results}/forensics/runs/…/{rpm}.json``, the NetCDF files beside them; issue 16)."""
 
-    def work(log):
+    def work():
         config = load_workflow_config(snakemake_config)
         root = forensics_directory(results_dir)
         paths = [str(netcdf_path(Path(r).relative_to(root))) for r in records]
-        run_forensic_cases(config, load_spaces(config), results_dir, paths, log=log)
+        run_forensic_cases(config, load_spaces(config), results_dir, paths)
 
     guarded_job(log_path, work)
 
@@ -82,9 +106,9 @@ def forensics_cases_job(snakemake_config: dict, results_dir: str, records: list[
 def forensics_rank_job(snakemake_config: dict, results_dir: str, log_path: str) -> None:
     """Rank the forensic candidates: ``{results}/forensics/{block}.csv`` and ``summary.json``."""
 
-    def work(log):
+    def work():
         config = load_workflow_config(snakemake_config)
-        print(f"wrote {write_forensics(config, load_spaces(config), results_dir, log=log)}", file=log)
+        logger.info("%s", f"wrote {write_forensics(config, load_spaces(config), results_dir)}")
 
     guarded_job(log_path, work)
 
@@ -92,10 +116,10 @@ def forensics_rank_job(snakemake_config: dict, results_dir: str, log_path: str) 
 def divergence_job(snakemake_config: dict, output: str, log_path: str) -> None:
     """The elastomer divergence evidence as JSON."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         write_divergence_evidence(config, settings.divergence_speeds, output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -103,15 +127,15 @@ def divergence_job(snakemake_config: dict, output: str, log_path: str) -> None:
 def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, log_path: str) -> None:
     """The modal table and the Campbell diagram of every workflow design."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         modes = modes_dataset(config, config["designs"], settings.modes_rpm, settings.n_modes)
         write_atomic(modes, modes_output)
         write_atomic(campbell_dataset(config, config["designs"], settings.campbell_rpm, settings.n_modes),
                      campbell_output)
         if modes.attrs.get("skipped"):
-            print(modes.attrs["skipped"], file=log)
-        print(f"wrote {modes_output}, {campbell_output}", file=log)
+            logger.info("%s", modes.attrs["skipped"])
+        logger.info("%s", f"wrote {modes_output}, {campbell_output}")
 
     guarded_job(log_path, work)
 
@@ -120,11 +144,11 @@ def agreement_job(snakemake_config: dict, output: str, log_path: str) -> None:
     """RK4 against the exact steady state for every corrected workflow run; ``output`` is
     ``{results}/beyond/agreement.nc`` (the results directory is found from it)."""
 
-    def work(log):
+    def work():
         config, _ = _configurations(snakemake_config)
         results_dir = results_root(output, AGREEMENT_FILE)
         write_atomic(agreement_dataset(config, results_dir, config["designs"]), output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -132,11 +156,11 @@ def agreement_job(snakemake_config: dict, output: str, log_path: str) -> None:
 def sweep_job(snakemake_config: dict, design: str, output: str, log_path: str) -> None:
     """The dense frequency-domain sweep of ``design``."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         dataset = sweep_dataset(config, design, settings.sweep_rpm, settings.sweep_max_order)
         write_atomic(dataset, output)
-        print(dataset.attrs.get("skipped") or f"wrote {output}", file=log)
+        logger.info("%s", dataset.attrs.get("skipped") or f"wrote {output}")
 
     guarded_job(log_path, work)
 
@@ -144,12 +168,12 @@ def sweep_job(snakemake_config: dict, design: str, output: str, log_path: str) -
 def tuning_job(snakemake_config: dict, design: str, output: str, log_path: str) -> None:
     """The tuned ``design`` for every speed range of the report configuration."""
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         dataset = tuning_dataset(config, design, settings.tuning_designs[design], settings.tuning_ranges,
                                  settings.tuning_n_speeds, settings.tuning_max_evaluations)
         write_atomic(dataset, output)
-        print(f"wrote {output}", file=log)
+        logger.info("wrote %s", output)
 
     guarded_job(log_path, work)
 
@@ -158,27 +182,27 @@ def report_job(snakemake_config: dict, diff_json: str, output: str, log_path: st
     """``reports/index.html`` from the results directory that holds ``diff_json`` (its input
     ``{results}/diff.json``)."""
 
-    def work(log):
+    def work():
         config = load_workflow_config(snakemake_config)
         build_report(config, results_root(diff_json, DIFF_JSON), Path(output))
-        print(f"wrote {output}", file=log)
+        logger.info("%s", f"wrote {output}")
 
     guarded_job(log_path, work)
 
 
 def guarded_job(log_path: str, work) -> None:
-    """Run ``work(log)`` for a Snakemake job with its log file open.
+    """Run ``work()`` for a Snakemake job with the package's log records going to its log file
+    (level INFO: the progress lines) and its errors also to stderr (:func:`package_logging`).
 
     A configuration error, a bad value, a run whose window did not fill or a tracking-store
-    problem ends the process with exit status 1 and a one-line message in the log and on stderr instead of a traceback.
+    problem ends the process with exit status 1 and a one-line message in the log and on
+    stderr instead of a traceback.
     """
-    with open(log_path, "w") as log:
+    with open(log_path, "w") as log, package_logging(log), package_logging(sys.stderr, logging.ERROR):
         try:
-            work(log)
+            work()
         except (ConfigError, DivergenceError, ValueError, TrackingError, WindowIncompleteError) as error:
-            message = f"thesis-repro: {type(error).__name__}: {error}"
-            print(message, file=log)
-            print(message, file=sys.stderr)
+            logger.error("thesis-repro: %s: %s", type(error).__name__, error)
             raise SystemExit(1) from None
 
 
@@ -193,7 +217,7 @@ def simulate_batch_job(snakemake_config: dict, rule: str, outputs: list[str], lo
     its record) and the job goes on; other errors end it as :func:`guarded_job` says.
     """
 
-    def work(log):
+    def work():
         config, settings = _configurations(snakemake_config)
         cases = workflow_cases(config, settings).cases
         batch = batch_named(case_batches(cases, max_cases_per_job(config)), rule)
@@ -203,8 +227,8 @@ def simulate_batch_job(snakemake_config: dict, rule: str, outputs: list[str], lo
         if len(case_files) != len(batch.files) or records != expected or not all(
                 file.as_posix().endswith(name) for file, name in zip(case_files, batch.files)):
             raise ConfigError(f"rule {rule}: outputs do not match its cases ({', '.join(batch.files)})")
-        print(f"{rule}: {len(batch.files)} cases, {batch.fidelity} fidelity, {batch.rpm:g} rev/min", file=log)
-        run_cases([cases[name] for name in batch.files], case_files, log=log, records=True)
+        logger.info("%s", f"{rule}: {len(batch.files)} cases, {batch.fidelity} fidelity, {batch.rpm:g} rev/min")
+        run_cases([cases[name] for name in batch.files], case_files, records=True)
 
     guarded_job(log_path, work)
 
@@ -222,9 +246,9 @@ def diff_job(snakemake_config: dict, markdown: str, json_path: str, log_path: st
     """The diff against the published tables: ``{results}/diff.md`` and ``diff.json`` (the
     results directory is found from them)."""
 
-    def work(log):
+    def work():
         diff = compute_diff(load_workflow_config(snakemake_config), results_root(markdown, DIFF_MARKDOWN))
         write_diff_reports(diff, markdown, json_path)
-        print(f"diff: exit code {diff.exit_code}", file=log)
+        logger.info("diff: exit code %s", diff.exit_code)
 
     guarded_job(log_path, work)

@@ -37,6 +37,7 @@ import hashlib
 import io
 import itertools
 import json
+import logging
 import math
 import time
 from dataclasses import dataclass, replace
@@ -71,6 +72,8 @@ __all__ = [
     "run_forensic_cases",
     "write_forensics",
 ]
+
+logger = logging.getLogger(__name__)
 
 #: The shipped search spaces, one file per unexplained block.
 FORENSICS_DIR = DEFAULTS_DIR / "forensics"
@@ -432,7 +435,7 @@ def case_jobs(spaces: list[SearchSpace], fidelity: str = "thesis", extra: list[s
 
 
 def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Path | str, paths: list[str],
-                       log=None, store=None) -> list[Path]:
+                       store=None) -> list[Path]:
     """Validate the cases ``paths`` (relative to ``{results}/forensics``; every window must fit),
     then simulate them through :func:`thesis_repro.execution.run_cases` with run records."""
     plan = build_plan(config)
@@ -453,7 +456,7 @@ def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Pat
             raise ConfigError(f"forensic case {path}: {error}") from None
         cases.append(case)
     root = forensics_directory(results_dir)
-    return run_cases(cases, [root / p for p in paths], log=log, store=store, records=True)
+    return run_cases(cases, [root / p for p in paths], store=store, records=True)
 
 
 def baseline_files(config: dict, spaces: list[SearchSpace]) -> list[str]:
@@ -523,7 +526,7 @@ def output_files(spaces: list[SearchSpace]) -> list[str]:
 
 
 def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path | str,
-                    tolerance: float = DEFAULT_TOLERANCE, log=None) -> Path:
+                    tolerance: float = DEFAULT_TOLERANCE) -> Path:
     """Tabulate every simulated case of the search and rank each space's candidates by their
     distance to the block's published cells (see the module docstring). Cases without a run
     record are counted as not run. Returns the path of ``summary.json``."""
@@ -586,11 +589,10 @@ def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path |
         }
     summary["elapsed_s"] = round(time.perf_counter() - started, 1)
     path = write_text_atomic(json.dumps(summary, indent=1, default=_json_default) + "\n", root / "summary.json")
-    if log is not None:
-        for block, entry in summary["blocks"].items():
-            print(f"{block}: {entry['ran']}/{entry['space_size']} candidates ran, {entry['diverged']} diverged; best "
-                  f"{entry['best']['label']} (max {entry['best']['max_rel_error']}), reproduces: {entry['reproduces']}",
-                  file=log)
+    for block, entry in summary["blocks"].items():
+        logger.info("%s: %s/%s candidates ran, %s diverged; best %s (max %s), reproduces: %s", block, entry["ran"],
+                    entry["space_size"], entry["diverged"], entry["best"]["label"], entry["best"]["max_rel_error"],
+                    entry["reproduces"])
     return path
 
 

@@ -4,6 +4,7 @@ invocations (Snakemake ``onstart`` / ``onsuccess`` / ``onerror``).
 
 from __future__ import annotations
 
+import logging
 import os
 import sys
 import time
@@ -14,6 +15,8 @@ from thesis_repro.storage.tracking.analysis import case_metrics
 from thesis_repro.storage.tracking.records import load_records, write_invocation_record
 from thesis_repro.storage.tracking.rows import file_sha256, finished_values, started_row, stopped_values
 from thesis_repro.storage.tracking.store import DB_ENV, INVOCATION_ENV, Store, data_sha256, default_db_path
+
+logger = logging.getLogger(__name__)
 
 # --------------------------------------------------------------------------------------------
 # Tracking one case (used by thesis_repro.execution.run_cases)
@@ -74,8 +77,7 @@ class CaseRun:
             try:
                 self.store.fail_run(self.run_id, error, time.perf_counter() - self._start)
             except (TrackingError, KeyboardInterrupt) as problem:  # never hide the original error
-                print(f"thesis-repro: warning: could not record run {self.run_id} as stopped: {problem}",
-                      file=sys.stderr)
+                logger.warning("thesis-repro: warning: could not record run %s as stopped: %s", self.run_id, problem)
         return False
 
 
