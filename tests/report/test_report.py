@@ -31,6 +31,7 @@ from thesis_repro.reproduction.diff import percent
 from thesis_repro.reproduction.results import Case
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.spectral import amplitude_spectrum
+from thesis_repro.storage.layout import record_path
 from thesis_repro.studies.ablation import LEFT_OUT, ablation_runs_document
 from thesis_repro.studies.elastomer_divergence import rk4_amplification
 from thesis_repro.studies.settings import load_report_settings
@@ -165,10 +166,11 @@ def test_footer_names_code_config_and_tracked_runs(small, page):
     footer = element(page, "provenance")
     assert workflow_config_hash(small.config) in footer
     files = re.findall(r"<tr><td><code>(runs/[^<]+|ablation/[^<]+)</code></td><td>#(\d+)</td>", footer)
-    nc_files = sorted(str(p.relative_to(small.results)) for p in small.results.rglob("*.nc")
-                      if "runs" in p.parts)
-    assert sorted(f for f, _ in files) == nc_files
-    assert f"{len(nc_files)} case files read; {len(nc_files)} of them traced to runs" in footer
+    case_files = {str(p.relative_to(small.results)): p for p in small.results.rglob("*.nc") if "runs" in p.parts}
+    diverged = sorted(f for f, p in case_files.items() if json.loads(record_path(p).read_text())["status"] == "diverged")
+    traced = sorted(set(case_files) - set(diverged))  # a diverged case's status-only file has no run behind it
+    assert diverged and sorted(f for f, _ in files) == traced
+    assert f"{len(case_files)} case files read; {len(traced)} of them traced to runs" in footer
 
 
 def test_rebuild_is_identical_and_atomic(small, page, tmp_path):
