@@ -41,6 +41,7 @@ from thesis_repro.studies.beyond_thesis import (
     tuning_dataset,
 )
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
+from thesis_repro.studies.forensics import RESULTS_FOLDER as FORENSICS_RESULTS_FOLDER
 from thesis_repro.studies.forensics import forensics_directory, load_spaces, run_forensic_cases, write_forensics
 from thesis_repro.studies.settings import load_report_settings
 
@@ -90,12 +91,20 @@ def ablation_diff_job(snakemake_config: dict, switch: str, output: str, log_path
     guarded_job(log_path, work)
 
 
-def forensics_cases_job(snakemake_config: dict, results_dir: str, records: list[str], log_path: str) -> None:
+def _forensics_results_dir(path: str) -> Path:
+    """The results directory of a file of the forensic search (``{results}/forensics/…``)."""
+    parts = Path(path).parts
+    index = len(parts) - 1 - parts[::-1].index(FORENSICS_RESULTS_FOLDER)
+    return Path(*parts[:index]) if index else Path(".")
+
+
+def forensics_cases_job(snakemake_config: dict, records: list[str], log_path: str) -> None:
     """Simulate the cases of the forensic search whose run records are ``records``
-    (``{results}/forensics/runs/…/{rpm}.json``, the NetCDF files beside them; issue 16)."""
+    (``{results}/forensics/runs/…/{rpm}.json``, the NetCDF files beside them)."""
 
     def work():
         config = load_workflow_config(snakemake_config)
+        results_dir = _forensics_results_dir(records[0])
         root = forensics_directory(results_dir)
         paths = [str(netcdf_path(Path(r).relative_to(root))) for r in records]
         run_forensic_cases(config, load_spaces(config), results_dir, paths)
@@ -103,12 +112,14 @@ def forensics_cases_job(snakemake_config: dict, results_dir: str, records: list[
     guarded_job(log_path, work)
 
 
-def forensics_rank_job(snakemake_config: dict, results_dir: str, log_path: str) -> None:
-    """Rank the forensic candidates: ``{results}/forensics/{block}.csv`` and ``summary.json``."""
+def forensics_rank_job(snakemake_config: dict, output: str, log_path: str) -> None:
+    """Rank the forensic candidates: ``{results}/forensics/{block}.csv`` and ``summary.json``
+    (``output`` is one of them, under the results directory)."""
 
     def work():
         config = load_workflow_config(snakemake_config)
-        logger.info("%s", f"wrote {write_forensics(config, load_spaces(config), results_dir)}")
+        results_dir = _forensics_results_dir(output)
+        logger.info("wrote %s", write_forensics(config, load_spaces(config), results_dir))
 
     guarded_job(log_path, work)
 
@@ -225,7 +236,7 @@ def simulate_batch_job(snakemake_config: dict, rule: str, outputs: list[str], lo
         records = [output for output in outputs if output.endswith(".json")]
         expected = [str(record_path(file)) for file in case_files]
         if len(case_files) != len(batch.files) or records != expected or not all(
-                file.as_posix().endswith(name) for file, name in zip(case_files, batch.files)):
+                file.as_posix().endswith(name) for file, name in zip(case_files, batch.files, strict=False)):
             raise ConfigError(f"rule {rule}: outputs do not match its cases ({', '.join(batch.files)})")
         logger.info("%s", f"{rule}: {len(batch.files)} cases, {batch.fidelity} fidelity, {batch.rpm:g} rev/min")
         run_cases([cases[name] for name in batch.files], case_files, records=True)

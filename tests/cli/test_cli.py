@@ -135,7 +135,7 @@ def test_simulate_takes_several_speeds_and_stats_several_files(tmp_path, capsys)
     assert len(progress) == 2 and all("us/step" in line for line in progress)
     assert any("compiling or loading the kernels" in line for line in err)  # reported apart, once per batch
     files = [tmp_path / "free_end_6000.nc", tmp_path / "free_end_5500.nc"]
-    for path, rpm in zip(files, (6000, 5500)):
+    for path, rpm in zip(files, (6000, 5500), strict=False):
         with xr.open_dataset(path) as ds:
             assert ds.attrs["rpm"] == rpm
     assert main(["stats", *map(str, files), "--json"]) == 0

@@ -167,7 +167,8 @@ def test_footer_names_code_config_and_tracked_runs(small, page):
     assert workflow_config_hash(small.config) in footer
     files = re.findall(r"<tr><td><code>(runs/[^<]+|ablation/[^<]+)</code></td><td>#(\d+)</td>", footer)
     case_files = {str(p.relative_to(small.results)): p for p in small.results.rglob("*.nc") if "runs" in p.parts}
-    diverged = sorted(f for f, p in case_files.items() if json.loads(record_path(p).read_text())["status"] == "diverged")
+    diverged = sorted(f for f, p in case_files.items()
+                      if json.loads(record_path(p).read_text())["status"] == "diverged")
     traced = sorted(set(case_files) - set(diverged))  # a diverged case's status-only file has no run behind it
     assert diverged and sorted(f for f, _ in files) == traced
     assert f"{len(case_files)} case files read; {len(traced)} of them traced to runs" in footer

@@ -78,7 +78,8 @@ def test_mixed_batch_of_every_design_type_and_speed(config, fidelity):
     designs = ["free_end", "ideal_10", "flywheel_2", "roller_1", "roller_8", "ideal_100"]
     if fidelity == "corrected":
         designs += ["elastomer_1"]      # corrected: 19 points and a ring DOF, padded in
-    cases = [short(config, d, rpm, fidelity) for d, rpm in zip(designs, [4000, 1500, 2500, 6000, 3000, 5000, 4500])]
+    speeds = [4000, 1500, 2500, 6000, 3000, 5000, 4500]
+    cases = [short(config, d, rpm, fidelity) for d, rpm in zip(designs, speeds, strict=False)]
     incomplete = short(config, "flywheel_1", 2000, fidelity, samples=50)
     incomplete["solver"]["revolutions"] = 0.05 if fidelity == "thesis" else 0.3   # ends before 50 samples
     if fidelity == "corrected":
@@ -89,7 +90,7 @@ def test_mixed_batch_of_every_design_type_and_speed(config, fidelity):
     assert len(batches) == 1 and not batches[0].spec.shared_force
     results = simulate_many(cases, lanes=8)
     assert results[-1].status == "window_incomplete"
-    for case, result in zip(cases, results):
+    for case, result in zip(cases, results, strict=False):
         assert_same(result, case)
 
 
@@ -98,7 +99,7 @@ def test_lanes_sharing_the_speed(config):
     cases = [short(config, d, 3000, "thesis") for d in ("free_end", "ideal_1", "flywheel_1", "roller_2")]
     batches, _ = batch.plan(cases, lanes=8)
     assert batches[0].spec.shared_force
-    for case, result in zip(cases, simulate_many(cases, lanes=8)):
+    for case, result in zip(cases, simulate_many(cases, lanes=8), strict=False):
         assert_same(result, case)
 
 
@@ -111,7 +112,7 @@ def test_elastomer(config, fidelity):
     results = simulate_many(cases, lanes=8)
     if fidelity == "thesis":
         assert all(r.status == "diverged" and r.n_steps < 100 for r in results)
-    for case, result in zip(cases, results):
+    for case, result in zip(cases, results, strict=False):
         assert_same(result, case)
 
 
@@ -123,7 +124,7 @@ def test_a_diverging_lane_does_not_stop_the_others(config):
     results = simulate_many(cases, lanes=8)
     assert results[1].status == "diverged" and 0 < results[1].n_steps < results[0].n_steps
     assert results[0].status == results[2].status == "ok"
-    for case, result in zip(cases, results):
+    for case, result in zip(cases, results, strict=False):
         assert_same(result, case)
     with pytest.raises(DivergenceError) as info:
         simulate_single(cases[1])
@@ -166,7 +167,7 @@ def test_one_trajectory_many_windows(config):
     cases.append(other)
     batches, _ = batch.plan(cases, lanes=1)
     assert len(batches) == 1 and len(batches[0].lanes) == 1 and len(batches[0].lanes[0].members) == 4
-    for case, result in zip(cases, simulate_many(cases, lanes=1)):
+    for case, result in zip(cases, simulate_many(cases, lanes=1), strict=False):
         assert_same(result, case)
 
 
@@ -178,7 +179,7 @@ def test_corrected_windows_of_one_trajectory(config):
     cases[2]["solver"].update(window="after_skip", t_skip=0.01)
     batches, _ = batch.plan(cases, lanes=1)
     assert len(batches[0].lanes) == 1
-    for case, result in zip(cases, simulate_many(cases, lanes=1)):
+    for case, result in zip(cases, simulate_many(cases, lanes=1), strict=False):
         assert_same(result, case)
 
 
@@ -198,7 +199,7 @@ def test_full_length_thesis_batch(config):
     cases = [copy.deepcopy(case_config(config, d, rpm, "thesis")) for d, rpm in
              (("free_end", 4000), ("ideal_100", 1500), ("roller_1", 6000), ("flywheel_2", 5000))]
     results = simulate_many(cases, lanes=8)
-    for case, result in zip(cases, results):
+    for case, result in zip(cases, results, strict=False):
         assert result.positions.shape[0] > 0
         assert_same(result, case)
 
@@ -212,7 +213,7 @@ def test_full_length_three_windows(config):
         case["solver"]["t_skip"] = t_skip
         cases.append(case)
     results = simulate_many(cases, lanes=1)
-    for case, result in zip(cases, results):
+    for case, result in zip(cases, results, strict=False):
         assert result.status == "ok" and result.positions.shape == (4096, 38)
         assert_same(result, case)
 

@@ -94,13 +94,14 @@ def test_diverging_cases_are_recorded_and_the_workflow_goes_on(tmp_path):
     done = wf.run(tmp_path, "-j2")
     assert done.returncode == 0, done.stderr[-3000:]
     assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("runs/**/*.nc")) == sorted(wf.TARGETS)
-    for record_file, case_file in zip(wf.RECORDS, wf.TARGETS):
+    for record_file, case_file in zip(wf.RECORDS, wf.TARGETS, strict=False):
         record = json.loads((tmp_path / record_file).read_text())
         assert record["status"] == "diverged" and record["step"] > 0
         assert STEP_AND_TIME.search(record["error"]), record
         with xr.open_dataset(tmp_path / case_file) as status_file:
             assert not status_file.data_vars and status_file.attrs["status"] == "diverged"
-            assert status_file.attrs["error"] == record["error"] and status_file.attrs["diverged_step"] == record["step"]
+            assert status_file.attrs["error"] == record["error"]
+            assert status_file.attrs["diverged_step"] == record["step"]
         statistics = run_statistics(tmp_path / case_file)
         assert statistics.status == "diverged" and all(math.isnan(v) for v in statistics.statistics.values())
     for fidelity, rpm in ((f, r) for f in wf.FIDELITIES for r in wf.SPEEDS):

@@ -1,4 +1,5 @@
 # Configuration: loaded and validated (workflow/schemas/) before any job is scheduled.
+import hashlib
 import os
 import sys
 
@@ -77,3 +78,15 @@ onsuccess:
 
 onerror:
     tracking.workflow_finished("failed", log)
+
+
+def forensics_fingerprint():
+    """SHA-256 of results/forensics/summary.json, or "not run": the report rule's param, so that
+    the report is rebuilt when the search's findings change without depending on the search."""
+    summary = Path(f"{RESULTS}/forensics/summary.json")
+    return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
+
+
+def forensic_records(paths):
+    """The run records ({rpm}.json) of forensic case files (relative to results/forensics)."""
+    return [str(record_path(f"{RESULTS}/forensics/{path}")) for path in paths]

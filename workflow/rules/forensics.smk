@@ -3,8 +3,6 @@
 # (tracked, NetCDF, run record) to results/forensics/runs/..., then ranked against the block's
 # published cells with the diff's measure: results/forensics/{block}.csv and summary.json.
 # Not part of the default target (about 2200 cases): `snakemake -j2 forensics`.
-import hashlib
-
 from thesis_repro.studies.forensics import baseline_files, case_jobs, load_spaces, output_files
 
 try:
@@ -14,18 +12,6 @@ except ConfigError as error:
     sys.exit(f"thesis-repro: forensic search configuration error: {error}")
 
 FORENSICS_OUTPUTS = [f"{RESULTS}/forensics/{name}" for name in output_files(FORENSIC_SPACES)]
-
-
-def forensics_fingerprint():
-    """SHA-256 of results/forensics/summary.json, or "not run": the report rule's param, so that
-    the report is rebuilt when the search's findings change without depending on the search."""
-    summary = Path(f"{RESULTS}/forensics/summary.json")
-    return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
-
-
-def forensic_records(paths):
-    """The run records ({rpm}.json) of forensic case files (relative to results/forensics)."""
-    return [str(record_path(f"{RESULTS}/forensics/{path}")) for path in paths]
 
 
 # One job per group of whole trajectories (a candidate's window-only variants at one speed stay
@@ -38,8 +24,6 @@ for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
             f"forensics_cases_{forensic_index}"
         output:
             forensic_records(forensic_paths),
-        params:
-            results=RESULTS,
         log:
             f"{RESULTS}/logs/forensics/cases{forensic_index}.log",
         script:
@@ -52,8 +36,6 @@ rule forensics_rank:
         RUN_PLAN.source,
     output:
         FORENSICS_OUTPUTS,
-    params:
-        results=RESULTS,
     log:
         f"{RESULTS}/logs/forensics/rank.log",
     script:

@@ -32,7 +32,7 @@ def grid_designs(grid: dict, designs: dict, source: str) -> dict[str, dict]:
     names, values = list(grid["parameters"]), list(grid["parameters"].values())
     generated = {}
     for indices in itertools.product(*(range(len(v)) for v in values)):
-        point = {name: values[k][i] for k, (name, i) in enumerate(zip(names, indices))}
+        point = {name: values[k][i] for k, (name, i) in enumerate(zip(names, indices, strict=False))}
         label = ", ".join(f"{name} = {value:g}" for name, value in point.items())
         design = f"{grid['name']}_{'_'.join(map(str, indices))}"
         generated[design] = {**entry, **point, "title": f"{entry.get('title', base)}: {label}"}

@@ -77,7 +77,7 @@ def absorber_switches() -> dict:
     return switches
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _parsed_schema(path: Path, mtime_ns: int) -> dict:
     return read_yaml(path)
 

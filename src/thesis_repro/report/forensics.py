@@ -40,7 +40,7 @@ def best_plot(cells: list[dict]) -> str:
             key = f"{cell['statistic']} {cell['point']}th (table {cell['table']})"
             kinds.setdefault(key, []).append((published, computed))
     values = [v for points in kinds.values() for p in points for v in p]
-    for (label, points), marker in zip(sorted(kinds.items()), "osD^v<>ph*"):
+    for (label, points), marker in zip(sorted(kinds.items()), "osD^v<>ph*", strict=False):
         axes.plot([p for p, _ in points], [c for _, c in points], marker=marker, linestyle="", fillstyle="none",
                   markersize=5, label=label)
     if values:
@@ -59,9 +59,11 @@ def _ranking_table(block: str, entry: dict) -> Table:
         rows.append([row["rank"], Cell(row["label"]), row["entry"],
                      Cell(row["status"], css="ok" if row["status"] == "ok" else "missing"),
                      percent(_float(row["max_rel_error"])), percent(_float(row["mean_rel_error"])),
-                     f"{row['within']}/{row['cells']}", Cell("yes" if reproduces else "no", css="ok" if reproduces else "fail")])
+                     f"{row['within']}/{row['cells']}",
+                     Cell("yes" if reproduces else "no", css="ok" if reproduces else "fail")])
     return Table(f"forensics-{block}-ranking", f"{block}: the {min(TOP, len(entry['ranking']))} nearest candidates",
-                 ["rank", "candidate (--set)", "entry", "status", "max error", "mean error", "cells within", "reproduces"],
+                 ["rank", "candidate (--set)", "entry", "status", "max error", "mean error", "cells within",
+                  "reproduces"],
                  rows, notes=[f"Distance = the diff's relative error over the block's counted cells at "
                               f"{', '.join(map(str, entry['speeds_rpm']))} rev/min; every candidate is in "
                               f"results/forensics/{block}.csv."])
@@ -104,7 +106,8 @@ def forensics_section(results_dir: Path | str) -> Section:
         best = entry["best"]
         overview_rows.append([block, entry["space_size"], entry["cases"], entry["ran"], entry["diverged"],
                               Cell(best["label"]), percent(best["max_rel_error"]), percent(best["mean_rel_error"]),
-                              Cell("yes" if entry["reproduces"] else "no", css="ok" if entry["reproduces"] else "fail")])
+                              Cell("yes" if entry["reproduces"] else "no",
+                                   css="ok" if entry["reproduces"] else "fail")])
         blocks = [text("{}", entry["description"]),
                   text("<strong>{}</strong>", _statement(block, entry)),
                   _ranking_table(block, entry)]

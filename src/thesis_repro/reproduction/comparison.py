@@ -186,7 +186,7 @@ class DesignComparison:
             body = []
             for point in self.points:
                 by_speed = {s: self.rows_of(design, point, s) for s in STATISTICS}
-                for sum_row, max_row in zip(by_speed["sum"], by_speed["max"]):
+                for sum_row, max_row in zip(by_speed["sum"], by_speed["max"], strict=False):
                     if sum_row.status != OK:
                         body.append([rpm_label(sum_row.rpm), str(point), f"{sum_row.status}: {sum_row.reason}"])
                         continue
@@ -249,7 +249,7 @@ def _aligned(header: list[str], rows: list[list[str]]) -> list[str]:
     """Columns padded to their widest cell; a shorter row (a status text) runs on unpadded."""
     full = [r for r in rows if len(r) == len(header)]
     widths = [max([len(header[i]), *(len(r[i]) for r in full)]) for i in range(len(header))]
-    return ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in [header, *rows]]
+    return ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=False)).rstrip() for row in [header, *rows]]
 
 
 def _ranges(rows: list[SpeedComparison], sign: int) -> tuple[tuple[float, float], ...]:

@@ -121,7 +121,7 @@ def plan(cases, initial_positions=None, *, lanes=None, mix="pad", division="exac
     inputs = [item for item, _ in built]
     initial_positions = initial_positions or [None] * len(cases)
     trajectories = OrderedDict()
-    for index, ((item, assembly), initial) in enumerate(zip(built, initial_positions)):
+    for index, ((item, assembly), initial) in enumerate(zip(built, initial_positions, strict=False)):
         start = None if initial is None else np.asarray(initial, dtype=item.dtype)
         if start is not None and start.shape != (item.n_dof,):
             raise ValueError(f"initial_positions: expected {item.n_dof} values (one per DOF), got shape {start.shape}")
@@ -225,7 +225,7 @@ def run_batch(batch: Batch, inputs) -> list:
     wall = (wallclock.perf_counter() - start) / len(batch.lanes)
     results = []
     row = 0
-    for k, (window, member) in enumerate(zip(windows, owners)):
+    for k, (window, member) in enumerate(zip(windows, owners, strict=False)):
         item = inputs[member]
         n_dof = item.n_dof
         rec = int(recorded[k])

@@ -151,7 +151,7 @@ def diverged_dataset(case: dict, error: DivergenceError) -> xr.Dataset:
         "diverged_time_s_units": "s",
         "config_hash": config_hash(case),
         "config_json": json.dumps(case, sort_keys=True),
-        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         **{f"solver_{k}": _attr(v) for k, v in case["solver"].items()},
         **{f"code_{k}": _attr(v) for k, v in code_version().items()},
         **{f"host_{k}": _attr(v) for k, v in host().items()},

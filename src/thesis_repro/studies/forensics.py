@@ -163,9 +163,13 @@ def _digest(value) -> str:
     return hashlib.sha256(json.dumps(value, sort_keys=True).encode()).hexdigest()[:10]
 
 
+#: The search's folder in the results directory.
+RESULTS_FOLDER = "forensics"
+
+
 def forensics_directory(results_dir: Path | str) -> Path:
     """``{results}/forensics``: the search's case files, rankings and summary."""
-    return Path(results_dir) / "forensics"
+    return Path(results_dir) / RESULTS_FOLDER
 
 
 # --------------------------------------------------------------------------------------------
@@ -304,7 +308,8 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
         for candidate in _entry_candidates(entry, where, design, windows, allowed):
             candidate = replace(candidate, changes=tuple((k, v) for k, v in candidate.settings if configured(k) != v))
             if candidate.id in seen:
-                raise ConfigError(f"{where}: candidate {candidate.label!r} is declared twice (also in {seen[candidate.id]})")
+                raise ConfigError(f"{where}: candidate {candidate.label!r} is declared twice "
+                                  f"(also in {seen[candidate.id]})")
             seen[candidate.id] = where
             candidates.append(candidate)
     return SearchSpace(source, block, tuple(resolved), design, str(document.get("description", "")).strip(),

@@ -73,10 +73,11 @@ def _truncation_note(params, effective: dict, designed, run) -> str:
     """One line: how the INTEGER truncation changes the design (in, and % of mass and inertia)."""
     texts = {"Lf": "Lf = {designed:g} in runs as {value:g} in",
              "IDF": "IDF = {designed:g} in runs as {value:g} in",
-             "IDF_inertia": "the inertia's bore radius IDF/2 = {half:g} in runs as {value_half:g} in (integer division)"}
+             "IDF_inertia": ("the inertia's bore radius IDF/2 = {half:g} in runs as {value_half:g} in "
+                             "(integer division)")}
     changes = [texts[name].format(designed=params[name.removesuffix("_inertia")], value=value,
                                   half=params["IDF"] / 2, value_half=value / 2) for name, value in effective.items()]
-    mass_change, inertia_change = (100 * (float(r) / float(d) - 1) for r, d in zip(run, designed))
+    mass_change, inertia_change = (100 * (float(r) / float(d) - 1) for r, d in zip(run, designed, strict=False))
     return (f"switch flywheel_integer_dimensions (the listing's INTEGER IDF and Lf): {'; '.join(changes)}: "
             f"mass {mass_change:+.0f} %, rotary inertia {inertia_change:+.0f} % against the design "
             f"(the corrected fidelity runs it as designed)")

@@ -25,7 +25,7 @@ SLURM_JOB_ENV = "SLURM_JOB_ID"
 
 def now() -> str:
     """Current UTC time, ISO 8601 with milliseconds."""
-    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="milliseconds")
 
 
 def as_json(value) -> str:
