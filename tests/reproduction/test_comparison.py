@@ -9,7 +9,7 @@ import math
 import pytest
 import xarray as xr
 import yaml
-from thesis_repro.reproduction.statistics import STATISTIC_FIELDS, RunStatistics, write_design_table
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
 
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.config.case import case_config, config_hash
