@@ -9,11 +9,11 @@ import math
 import pytest
 import xarray as xr
 import yaml
-from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
 
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.config.case import case_config, config_hash
 from thesis_repro.config.loader import load_config
+from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
 from thesis_repro.reproduction.comparison import change_text, compare_runs, compare_sweeps
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
