@@ -175,7 +175,7 @@ def test_progress_goes_through_logging_and_quiet_silences_it(tmp_path, capsys):
     output = tmp_path / "x.nc"
     argv = ["simulate", "free_end", "--rpm", "6000", "--set", "n_samples=8", "-o", str(output)]
     assert main(argv) == 0
-    assert "simulating ..." in capsys.readouterr().err  # the library's INFO records, on the terminal
+    assert "together (lane batches) ..." in capsys.readouterr().err  # the library's INFO records, on the terminal
     assert main(["--quiet", *argv]) == 0
     assert capsys.readouterr().err == ""
     assert main(["--quiet", "simulate", "free_end", "--rpm", "1e5", "-o", str(tmp_path / "y.nc")]) == EXIT_CONFIG

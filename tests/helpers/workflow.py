@@ -73,13 +73,15 @@ def run(workdir: Path, *args: str, targets=TARGETS + RECORDS) -> subprocess.Comp
 
 
 def simulating_a_later_case(workdir: Path) -> bool:
-    """True when a simulate job's log shows it simulating its second case and not yet its last:
-    its first case file is written, and the job still has a whole case to come, so the
-    workflow cannot be finished (the progress lines of :func:`thesis_repro.execution.run_cases`)."""
-    last = f"[{len(SPEEDS)}/{len(SPEEDS)}]"
+    """True when a case file is written and a simulation job is integrating its cases (its log
+    says it started and not yet that it integrated them): that job's case files are still to
+    come, so the workflow cannot be finished (the progress lines of
+    :func:`thesis_repro.execution.run_cases`)."""
+    if not any((workdir / target).exists() for target in TARGETS):
+        return False
     for log in (workdir / "results" / "logs" / "simulate").rglob("*.log"):
         text = log.read_text()
-        if f"[2/{len(SPEEDS)}]" in text and "simulating" in text and last not in text:
+        if "together (lane batches)" in text and "integrated" not in text:
             return True
     return False
 
@@ -99,7 +101,7 @@ def run_and_kill(workdir: Path, signal_number: int, *args: str) -> tuple[int, li
         while not simulating_a_later_case(workdir):
             if process.poll() is not None or time.monotonic() > deadline:
                 raise AssertionError(f"snakemake ended (status {process.returncode}) or hung before a job "
-                                     f"simulated its second case; see {log.name}")
+                                     f"integrated its cases after a first case file; see {log.name}")
             time.sleep(0.02)
         present = [target for target in TARGETS if (workdir / target).exists()]
         os.killpg(process.pid, signal_number)

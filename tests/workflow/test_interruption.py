@@ -1,8 +1,8 @@
 """A ``snakemake -j2`` killed mid-run (SIGINT, SIGKILL) and rerun gives the uninterrupted results.
 
 Each test starts the small workflow (tests/helpers/workflow.py) in a temporary directory,
-kills snakemake and its jobs while a job provably runs with a case still to come (its log
-shows it simulating its second of three cases: helpers.workflow.simulating_a_later_case),
+kills snakemake and its jobs while a job provably runs with its cases still to come (a first
+case file is written and a job's log shows it integrating: helpers.workflow.simulating_a_later_case),
 reruns it (``--unlock`` after SIGKILL, then
 ``--rerun-incomplete``), and checks that every
 NetCDF file opens and holds the same data, bit for bit, as an uninterrupted run; and that
