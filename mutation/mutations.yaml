@@ -6,86 +6,86 @@
 # ---------------------------------------------------------------- the RK4 kernel (corrected path)
 - id: kernel-stage4-force-time
   file: solver/kernel.py
-  find: "(0.5 if stage == 1 else 1.0)"
-  replace: "(0.5 if stage == 1 else 0.5)"
+  find: '    w("            scalar[0] = t_start_exact + (step + 1.0) * dt_exact")'
+  replace: '    w("            scalar[0] = t_start_exact + (step + 0.5) * dt_exact")'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the stage-4 forces evaluated at t + h/2 instead of t + h (exact clock)
 - id: kernel-stage2-force-time
   file: solver/kernel.py
-  find: "(0.5 if stage == 1 else 1.0)"
-  replace: "(0.0 if stage == 1 else 1.0)"
+  find: '    w("            scalar[0] = t_start_exact + (step + 0.5) * dt_exact")'
+  replace: '    w("            scalar[0] = t_start_exact + (step + 0.0) * dt_exact")'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the stage-2 forces evaluated at t instead of t + h/2
 - id: kernel-no-ground-damper
   file: solver/kernel.py
-  find: "- chain[GROUND_DAMPING, p] * u[p] - forces[p]"
-  replace: "- forces[p]"
+  find: 'f" - {chain(GROUND_STIFFNESS, p)} * q{p} - {chain(GROUND_DAMPING, p)} * u{p}{force}"'
+  replace: 'f" - {chain(GROUND_STIFFNESS, p)} * q{p}{force}"'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the bearings' (and the corrected velocity damper's) c y' dropped from eq. (1)
 - id: kernel-rotational-damper-on-position
   file: solver/kernel.py
-  find: "- chain[GROUND_ROT_DAMPING, p] * u[n + p])"
-  replace: "- chain[GROUND_ROT_DAMPING, p] * q[n + p])"
+  find: 'f" - {chain(GROUND_ROT_STIFFNESS, p)} * q{n + p} - {chain(GROUND_ROT_DAMPING, p)} * u{n + p})")'
+  replace: 'f" - {chain(GROUND_ROT_STIFFNESS, p)} * q{n + p} - {chain(GROUND_ROT_DAMPING, p)} * q{n + p})")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[ideal_10]"]
   why: the rotational damper bdamp acting on the rotation (a spring), not the rotational velocity
 - id: kernel-piston-force-sign
   file: solver/kernel.py
-  find: "u[p] - forces[p]"
-  replace: "u[p] + forces[p]"
+  find: 'force = f" - f{pistons[p]}s{stage}" if p in pistons else ""'
+  replace: 'force = f" + f{pistons[p]}s{stage}" if p in pistons else ""'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the connecting-rod force pushing along +y instead of -y
 - id: kernel-phase-sign
   file: solver/kernel.py
-  find: "                        forces[piston_points[k]] = connecting_rod_force(crank_angle + phases[k], force_params)"
-  replace: "                        forces[piston_points[k]] = connecting_rod_force(crank_angle - phases[k], force_params)"
+  find: '    w("                gforce[0, g, k] = connecting_rod_force(angle_a + phases[k], fp)")'
+  replace: '    w("                gforce[0, g, k] = connecting_rod_force(angle_a - phases[k], fp)")'
   tests: [tests/model/test_firing_phases.py::test_each_piston_point_sees_its_phase]
   why: every piston lagging by its phase instead of leading (the firing order reversed)
 - id: kernel-crank-speed-halved
   file: solver/kernel.py
-  find: "                    crank_angle = time * settings.speed * settings.two * force_params.pi / settings.sixty"
-  replace: "                    crank_angle = time * settings.speed * force_params.pi / settings.sixty"
+  find: '    w("            angle_b = t3 * group_speed[g] * two * fp.pi / sixty")'
+  replace: '    w("            angle_b = t3 * group_speed[g] * fp.pi / sixty")'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the crank angle computed with pi instead of 2 pi per revolution
 - id: kernel-internal-damper-sum
   file: solver/kernel.py
-  find: "(u[j] - u[j + 1])"
-  replace: "(u[j] + u[j + 1])"
+  find: 'emit(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} - u{j + 1})")'
+  replace: 'emit(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} + u{j + 1})")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[flywheel_2]"]
   why: the inter-point damper CD driven by the sum of the velocities, not their difference
 - id: kernel-viscous-reaction-sign
   file: solver/kernel.py
-  find: "load[b] = load[b] + torque"
-  replace: "load[b] = load[b] - torque"
+  find: 'wb = cur(b); emit(f"{nxt(b)} = {wb} + torque{e}")'
+  replace: 'wb = cur(b); emit(f"{nxt(b)} = {wb} - torque{e}")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[roller_1]"]
   why: the roller's film torque without its reaction (not action-reaction)
 - id: kernel-centrifugal-linearised
   file: solver/kernel.py
-  find: "coef[e, 0] * math.sin(q[a]) * coef[e, 1]"
-  replace: "coef[e, 0] * q[a] * coef[e, 1]"
+  find: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * math.sin(q{a}) * {k1}")'
+  replace: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * q{a} * {k1} * 2")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[roller_1]"]
   why: the pendulum torque K sin(theta) Omega^2 replaced by its linearisation
 - id: kernel-voigt-no-loss
   file: solver/kernel.py
-  find: "load[a] = load[a] - coef[e, 0] * (coef[e, 1] * strain + coef[e, 3] * relative_rate)"
-  replace: "load[a] = load[a] - coef[e, 0] * (coef[e, 1] * strain)"
+  find: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * ({k1} * strain{e} + {k3} * (u{a} - u{b}))")'
+  replace: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * ({k1} * strain{e})")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[elastomer_2]"]
   why: the elastomer's loss term missing on the disk
 - id: kernel-rk4-weights
   file: solver/kernel.py
-  find: "(accels[0, i] + accels[3, i] + settings.two"
-  replace: "(accels[0, i] + accels[2, i] + settings.two"
+  find: 'w(f"            z{d} = {zq} + {divide_six(f''dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))'')}")'
+  replace: 'w(f"            z{d} = {zq} + {divide_six(f''dt * ({r[0]} + {r[3]} + ({r[2]} + {r[1]}))'')}")'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the RK4 weights of the rate update wrong (k3 for k4)
 - id: kernel-stage3-state
   file: solver/kernel.py
-  find: "factor = half_step if stage < 3 else settings.dt"
-  replace: "factor = half_step if stage < 2 else settings.dt"
+  find: '    w("            factor = half_step if stage < 3 else dt")'
+  replace: '    w("            factor = half_step if stage < 2 else dt")'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: stage 3 evaluated at Z + k2 h instead of Z + k2 h/2
 - id: kernel-moment-right-sign
   file: solver/kernel.py
-  find: "moment_right[j] = moment_left[j + 1] - chain[LENGTH, j] * shear_left[j + 1]"
-  replace: "moment_right[j] = moment_left[j + 1] + chain[LENGTH, j] * shear_left[j + 1]"
+  find: 'emit(f"{''xr'' if spec.integer_moments else ''mr''}{j} = ml{j + 1} - {chain(LENGTH, j)} * vl{j + 1}")'
+  replace: 'emit(f"{''xr'' if spec.integer_moments else ''mr''}{j} = ml{j + 1} + {chain(LENGTH, j)} * vl{j + 1}")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[flywheel_2]"]
   why: eq. (6) M^R = M^L - L V^L with the wrong sign (a wrong beam element)
 
@@ -248,8 +248,8 @@
 # ----------------------------------------------------------------------- frequency-domain solver
 - id: steady-state-harmonic-frequency
   file: frequency/steady_state.py
-  find: "omega = k * (np.pi * rpm / 60.0)"
-  replace: "omega = k * (2 * np.pi * rpm / 60.0)"
+  find: '    omega = np.arange(count + 1) * (np.pi * rpm / 60.0)'
+  replace: '    omega = np.arange(count + 1) * (2 * np.pi * rpm / 60.0)'
   tests: [tests/solver/test_small_systems_by_hand.py::test_steady_state_reproduces_the_two_point_beam]
   why: harmonic k at k Omega instead of k Omega / 2 (the 4 pi cycle)
 - id: linear-no-ground-damping
@@ -312,8 +312,8 @@
   why: the displacement labelled in metres
 - id: netcdf-time-is-listing-time
   file: storage/netcdf.py
-  find: "\"time\": (\"time\", result.true_time,"
-  replace: "\"time\": (\"time\", result.listing_time,"
+  find: '"time": ("sample", result.true_time,'
+  replace: '"time": ("sample", result.listing_time.astype(np.float64),'
   tests: [tests/storage/test_netcdf_metadata.py]
   why: the time coordinate taken from the (drifting) listing clock
 - id: netcdf-no-code-version

@@ -13,7 +13,8 @@ exactly once in it and lies on one line, its replacement, the test selection (py
 that must fail, and why the change is a meaningful error. A mutation is *killed* when that
 selection fails (pytest exit code 1). Every mutation runs in its own temporary copy of ``src/``
 with ``PYTHONPATH`` pointing at it (checked: the copy is what ``import thesis_repro`` loads) and
-its own empty ``NUMBA_CACHE_DIR``, so a mutated kernel is really recompiled (numba's cache
+its own empty ``NUMBA_CACHE_DIR`` and kernel cache (``THESIS_REPRO_KERNEL_CACHE``: the generated
+kernel sources), so a mutated kernel is really recompiled (numba's cache
 does not see changes in the modules a jitted function inlines or in the constants it reads).
 First every selection runs on an unmutated copy: it must pass.
 
@@ -69,6 +70,7 @@ def make_copy(workdir: Path, mutation: dict | None) -> dict:
         target.write_text(target.read_text().replace(mutation["find"], mutation["replace"]))
     env = dict(os.environ)
     env.update(PYTHONPATH=str(workdir / "src"), NUMBA_CACHE_DIR=str(workdir / "numba-cache"),
+               THESIS_REPRO_KERNEL_CACHE=str(workdir / "kernel-cache"),
                PYTHONDONTWRITEBYTECODE="1")
     env.pop("CI", None)
     loaded = subprocess.run([sys.executable, "-c", "import thesis_repro; print(thesis_repro.__file__)"],
