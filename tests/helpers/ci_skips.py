@@ -15,6 +15,10 @@ import pytest
 ALLOWED_CI_SKIPS = {
     "tests/reproduction/test_published_tables.py::test_values_match_the_thesis_text":
         "the thesis OCR text (/work/shared/thesis, or $THESIS_TEXT) is not redistributed with the repository",
+    "tests/studies/test_forensics_found.py::test_found_configuration_reproduces_its_block":
+        "parametrized by the forensic configurations found so far (config/published/runs.yaml); while the search "
+        "has found none the parameter set is empty (tests/studies/test_forensics.py checks that runs.yaml and "
+        "the search agree)",
 }
 
 _skipped: list = []
