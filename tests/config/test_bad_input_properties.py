@@ -147,7 +147,7 @@ def test_generated_design_entries_are_accepted_or_named(kind, parameters, tmp_pa
     assert_accepted_or_rejected(code, err, recorder, ["design 'mine'", "mine.yaml"])
 
 
-WORKFLOW_KEYS = ["designs", "speeds_rpm", "fidelities", "results_dir", "cases_per_job", "model_file",
+WORKFLOW_KEYS = ["designs", "speeds_rpm", "fidelities", "results_dir", "max_cases_per_job", "model_file",
                  "fidelities_file", "designs_file", "spedes_rpm", ""]
 
 

@@ -141,9 +141,9 @@ def test_command_line_config_values_are_typed_as_the_schema_says():
     """snakemake --config 'speeds_rpm=[4000]' passes ['4000']: it is read as a number."""
     from thesis_repro.config.loader import load_workflow_config
 
-    command_line = {"speeds_rpm": ["4000", "4500.5"], "cases_per_job": "2"}
+    command_line = {"speeds_rpm": ["4000", "4500.5"], "max_cases_per_job": "2"}
     config = load_workflow_config(command_line, command_line=command_line)
-    assert config["speeds_rpm"] == [4000, 4500.5] and config["cases_per_job"] == 2
+    assert config["speeds_rpm"] == [4000, 4500.5] and config["max_cases_per_job"] == 2
     assert config["designs"][0] == "free_end"  # text stays text
 
 

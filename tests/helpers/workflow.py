@@ -196,7 +196,7 @@ def user_config(directory: Path, designs_files: list[Path], designs: list[str], 
     config = {"designs_file": [str(p) for p in designs_files], "designs": list(designs), "speeds_rpm": list(speeds),
               "fidelities": list(fidelities), "fidelities_file": str(directory / "fidelities.yaml"),
               "report_settings": str(directory / "report_settings.yaml"), "report_file": "reports/mine.html",
-              "results_dir": "results", "cases_per_job": 3}
+              "results_dir": "results", "max_cases_per_job": 3}
     (directory / "mine.yaml").write_text(yaml.safe_dump(config))
     return directory / "mine.yaml"
 
