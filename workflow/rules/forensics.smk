@@ -5,11 +5,15 @@
 # Not part of the default target (about 2200 cases): `snakemake -j2 forensics`.
 from thesis_repro.studies.forensics import baseline_files, case_jobs, load_spaces, output_files
 
+# The shipped spaces need the thesis fidelity and the speeds and designs of their blocks: a
+# workflow configuration without them (a small or corrected-only run) has no forensic search,
+# said in one line; `snakemake forensics` then has nothing to do.
 try:
-    FORENSIC_SPACES = load_spaces(SETTINGS, runs=list(RUN_PLAN.titles))
+    FORENSIC_SPACES = load_spaces(SETTINGS, runs=list(RUN_PLAN.titles)) if not RUN_PLAN.skipped else []
     FORENSIC_JOBS = case_jobs(FORENSIC_SPACES, RUN_PLAN.fidelity, baseline_files(SETTINGS, FORENSIC_SPACES))
 except ConfigError as error:
-    sys.exit(f"thesis-repro: forensic search configuration error: {error}")
+    print(f"thesis-repro: no forensic search for this configuration: {error}", file=sys.stderr)
+    FORENSIC_SPACES, FORENSIC_JOBS = [], []
 
 FORENSICS_OUTPUTS = [f"{RESULTS}/forensics/{name}" for name in output_files(FORENSIC_SPACES)]
 

@@ -32,6 +32,7 @@ from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
 from thesis_repro.model.absorbers.registry import absorber_types
 from thesis_repro.reproduction.published import DESIGNS, STATISTICS
+from thesis_repro.solver.window import window_fill
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.layout import rpm_label, run_file
 
@@ -413,8 +414,13 @@ def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = No
                 resolution = _resolve(config, name, kind, spec, rpm, requires[name], selected, where)
                 if resolution.status == "planned":
                     case = cases.case(resolution.design, resolution.overrides, rpm, where)
-                    file, expected = _file_of(plan, case, spec.variant, plain_by_hash, variant_by_hash, where)
-                    resolution = replace(resolution, path=file, config_hash=expected)
+                    if not window_fill(case).complete:  # e.g. a user's shortened runs: said, not run
+                        resolution = replace(resolution, status="not_run", reason=(
+                            f"its output window cannot fill with this configuration's solver settings "
+                            f"({case['solver']['revolutions']} revolutions)"))
+                    else:
+                        file, expected = _file_of(plan, case, spec.variant, plain_by_hash, variant_by_hash, where)
+                        resolution = replace(resolution, path=file, config_hash=expected)
                 plan.resolutions[(name, kind, rpm)] = resolution
     return plan
 
