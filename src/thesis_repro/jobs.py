@@ -250,7 +250,7 @@ def tables_job(snakemake_config: dict, fidelity: str, files_by_design: dict, out
     (``{results}/tables/{fidelity}/…``, the results directory is found from the first)."""
     design = next(iter(files_by_design))
     results_dir = results_root(outputs[0], design_table_paths(f"tables/{fidelity}", design)[0])
-    guarded_job(log_path, lambda log: write_tables(results_dir, fidelity, dict(files_by_design)))
+    guarded_job(log_path, lambda: write_tables(results_dir, fidelity, dict(files_by_design)))
 
 
 def diff_job(snakemake_config: dict, markdown: str, json_path: str, log_path: str) -> None:

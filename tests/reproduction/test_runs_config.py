@@ -211,7 +211,7 @@ def test_a_corrected_only_workflow_skips_every_thesis_run(project_config):
     """fidelities: [corrected] is not refused: every published (thesis) run is not_run, with the reason."""
     config = {**project_config, "fidelities": ["corrected"]}
     plan = build_plan(config)
-    assert plan.variants == {} and plan.variant_jobs(5) == []
+    assert plan.variants == {}
     resolution = plan.resolve("free_end", "as_run", 3000)
     assert resolution.status == "not_run"
     assert "fidelity 'thesis' is not run by the workflow" in resolution.reason

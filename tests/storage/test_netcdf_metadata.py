@@ -29,7 +29,7 @@ VARIABLES = {
     "rotation": ("rad", "rotation (slope) of the mass point", {}),
     "listing_time": ("s", "time variable T of the program at the sample", {}),
     "absorber_rotation": ("rad", "rotation of the absorber's extra degrees of freedom", {}),
-    "time": ("s", "time since start, t = step * dt", {"standard_name": "time"}),
+    "time": ("s", "time since start, t = step * dt", {}),  # elapsed model time: no standard_name (CF-1.8)
     "point": ("1", "mass point number (1 = pulley end)", {}),
     "step": ("1", "RK4 step number of the sample", {}),
 }
@@ -37,7 +37,7 @@ VARIABLES = {
 PROVENANCE_KEYS = ("Conventions", "format_version", "design", "design_type", "rpm", "rpm_units", "fidelity",
                    "status", "n_steps", "wall_time_s", "us_per_step", "config_hash", "config_json", "created",
                    "source", "code_git_commit", "code_git_dirty", "host_hostname", "host_platform",
-                   "host_cpu_count", *(f"version_{name}" for name in (*TRACKED_PACKAGES, "python")))
+                   "host_cpu_count", *(f"version_{name.replace('-', '_')}" for name in (*TRACKED_PACKAGES, "python")))
 
 
 @pytest.fixture(scope="module")
@@ -82,8 +82,8 @@ def test_every_variable_has_its_units_and_long_name(roller_file):
 
 def test_dimensions_and_values_match_the_run(roller_file):
     case, dataset = roller_file
-    assert dataset["displacement"].dims == dataset["rotation"].dims == ("time", "point")
-    assert dataset["absorber_rotation"].dims == ("time", "absorber_dof")
+    assert dataset["displacement"].dims == dataset["rotation"].dims == ("sample", "point")
+    assert dataset["absorber_rotation"].dims == ("sample", "absorber_dof")
     assert list(dataset["absorber_dof"].values) == ["roller"]
     assert list(dataset["point"].values) == list(range(1, 20))
     step = dataset["step"].values
