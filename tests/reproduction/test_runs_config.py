@@ -113,7 +113,10 @@ def test_identical_specs_of_two_runs_share_one_variant_file(tmp_path, project_co
                                     "as_printed": {"design": "free_end"}}
     plan = build_plan(project_config, runs_with(tmp_path, change))
     assert plan.resolve("copy", "as_run", 2000).path == plan.resolve("free_end", "as_run", 2000).path
-    assert len(plan.variants) == len(plan.speeds)
+    planned = [rpm for rpm in plan.speeds if plan.resolve("copy", "as_run", rpm).status == "planned"]
+    assert len(plan.variants) == len(planned) >= 8
+    for rpm in set(plan.speeds) - set(planned):  # T_skip 0.9 s cannot fill before 150 revolutions end
+        assert "cannot fill" in plan.resolve("copy", "as_run", rpm).reason and rpm >= 5500
 
 
 def test_a_run_of_an_undefined_design_with_requires_is_pending(tmp_path, project_config):

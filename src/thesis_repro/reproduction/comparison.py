@@ -33,7 +33,7 @@ import xarray as xr
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.spectral import THESIS_POINTS
-from thesis_repro.storage.layout import rpm_label
+from thesis_repro.storage.layout import display_path, rpm_label
 
 #: The design the others are compared with unless another is named.
 DEFAULT_BASELINE = "free_end"
@@ -336,7 +336,7 @@ def read_sweep(results_dir: Path | str, design: str) -> tuple[xr.Dataset | None,
     (not computed, or skipped by the workflow: e.g. a rigid-body mode)."""
     path = sweep_file(results_dir, design)
     if not path.is_file():
-        return None, f"{path}: not computed (run snakemake)"
+        return None, f"{display_path(path, results_dir)}: not computed (run snakemake)"
     with xr.open_dataset(path) as dataset:
         dataset = dataset.load()
     if dataset.attrs.get("skipped"):
@@ -359,7 +359,8 @@ def compare_sweeps(config: dict, results_dir: Path | str, designs, baseline: str
             unavailable[design] = reason
             continue
         if not np.array_equal(dataset["rpm"].values, grid):
-            raise ConfigError(f"{sweep_file(results_dir, design)}: its speed grid differs from {baseline}'s; "
+            raise ConfigError(f"{display_path(sweep_file(results_dir, design), results_dir)}: its speed grid differs "
+                              f"from {baseline}'s; "
                               f"re-run snakemake")
         for i, rpm in enumerate(grid):
             if not _in_range(rpm, speed_range):
