@@ -5,7 +5,6 @@ recreated from the records alone (`thesis-repro runs rebuild`)."""
 from __future__ import annotations
 
 import json
-import shutil
 import sqlite3
 
 import pytest
@@ -19,11 +18,12 @@ from thesis_repro.storage.tracking.records import load_records, rebuild, run_rec
 
 @pytest.fixture(scope="module")
 def workflow_results(tmp_path_factory):
-    """A copy of the small workflow's directory (tests here change its store)."""
-    source, _ = wf.reference(tmp_path_factory)
-    target = tmp_path_factory.mktemp("records") / "work"
-    shutil.copytree(source, target, ignore=shutil.ignore_patterns(".snakemake"))
-    return target / "results"
+    """The results of one run of the small workflow of its own (the tests here change its store)."""
+    workdir = tmp_path_factory.mktemp("records")
+    wf.small_config(workdir)
+    done = wf.run(workdir, "-j2")
+    assert done.returncode == 0, done.stderr[-3000:]
+    return workdir / "results"
 
 
 def comparable(runs: list[dict]) -> list[tuple]:

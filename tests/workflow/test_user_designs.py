@@ -67,11 +67,12 @@ def test_compare_answers_the_question_in_one_command(user):
 
 def test_the_thesis_fidelity_says_it_truncates_the_flywheel(user):
     directory, _, _ = user
-    log = (directory / "results" / "logs" / "simulate" / "thesis" / "annulus_8x3x1p5" / "chunk0.log").read_text()
-    notes = [line for line in log.splitlines() if line.startswith("note:")]
-    assert len(notes) == 1 and "Lf = 1.5 in runs as 1 in" in notes[0] and "mass -33 %" in notes[0]
-    corrected = directory / "results" / "logs" / "simulate" / "corrected" / "annulus_8x3x1p5" / "chunk0.log"
-    assert "note:" not in corrected.read_text()
+    logs = [path.read_text() for path in (directory / "results" / "logs" / "simulate").glob("*.log")]
+    lines = [line for text in logs for line in text.splitlines() if "note: design annulus_8x3x1p5" in line]
+    thesis = [line for line in lines if "(thesis fidelity)" in line]
+    assert thesis and all("Lf = 1.5 in runs as 1 in" in line and "mass -33 %" in line for line in thesis)
+    assert len(thesis) == len({text for text in logs if "annulus_8x3x1p5 (thesis fidelity)" in text})  # once a job
+    assert not [line for line in lines if "(corrected fidelity)" in line]  # the corrected fidelity runs it as designed
     with xr.open_dataset(directory / "results" / "runs" / "thesis" / "annulus_8x3x1p5" / "3000.nc") as ds:
         assert (ds.attrs["design_Lf"], ds.attrs["effective_Lf"]) == (1.5, 1.0)
 

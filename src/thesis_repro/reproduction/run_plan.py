@@ -346,7 +346,8 @@ class _Cases:
         key = (design, overrides)
         if key not in self._base:
             try:
-                self._base[key] = prepare_cases(self.config, design, self.fidelity, [rpm], list(overrides))[0]
+                self._base[key] = prepare_cases(self.config, design, self.fidelity, [rpm], list(overrides),
+                                               allow_incomplete=True)[0]  # the plan says if it cannot fill
             except ValueError as error:  # ConfigError, or a window that cannot fit
                 raise ConfigError(f"{where}: {error}") from None
         return {**self._base[key], "rpm": rpm}
@@ -414,7 +415,7 @@ def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = No
                 resolution = _resolve(config, name, kind, spec, rpm, requires[name], selected, where)
                 if resolution.status == "planned":
                     case = cases.case(resolution.design, resolution.overrides, rpm, where)
-                    if not window_fill(case).complete:  # e.g. a user's shortened runs: said, not run
+                    if not _window_fills(case):  # e.g. a user's shortened runs: said, not run
                         resolution = replace(resolution, status="not_run", reason=(
                             f"its output window cannot fill with this configuration's solver settings "
                             f"({case['solver']['revolutions']} revolutions)"))
@@ -423,6 +424,15 @@ def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = No
                         resolution = replace(resolution, path=file, config_hash=expected)
                 plan.resolutions[(name, kind, rpm)] = resolution
     return plan
+
+
+def _window_fills(case: dict) -> bool:
+    """Whether a planned case's output window fills before its run ends (its solver settings may be
+    a user's shortened ones)."""
+    try:
+        return window_fill(case).complete
+    except ConfigError:  # a before_end window that does not fit the run at all
+        return False
 
 
 def _file_of(plan: RunPlan, case: dict, variant: str, plain_by_hash: dict, variant_by_hash: dict, where: str):
