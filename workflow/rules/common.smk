@@ -29,6 +29,8 @@ except ConfigError as error:
 
 RESULTS = SETTINGS.get("results_dir", "results")
 RUN_PLAN = WORKFLOW_CASES.run_plan
+if RUN_PLAN.skipped_line():  # published runs of other fidelities or designs: skipped, not refused
+    print(f"thesis-repro: {RUN_PLAN.skipped_line()}", file=sys.stderr)
 
 
 def case_outputs(files):
