@@ -72,8 +72,8 @@
   why: the elastomer's loss term missing on the disk
 - id: kernel-rk4-weights
   file: solver/kernel.py
-  find: 'w(f"            z{d} = {zq} + {divide_six(f''dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))'')}")'
-  replace: 'w(f"            z{d} = {zq} + {divide_six(f''dt * ({r[0]} + {r[3]} + ({r[2]} + {r[1]}))'')}")'
+  find: 'w(f"            z{d} = {zq} + {divide_by_constant(f''dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))'', 6)}")'
+  replace: 'w(f"            z{d} = {zq} + {divide_by_constant(f''dt * ({r[0]} + {r[3]} + ({r[2]} + {r[1]}))'', 6)}")'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the RK4 weights of the rate update wrong (k3 for k4)
 - id: kernel-stage3-state

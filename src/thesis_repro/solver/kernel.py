@@ -264,35 +264,28 @@ def generate_source(spec: Spec) -> str:
     def chain(row, col):
         return slot(row * n + col)
 
+    def divide_by_constant(x, value):
+        """Source of x / value for a divisor known when the kernel is generated, exactly as a division."""
+        c = np.float32(value) if f32 else np.float64(value)
+        recip = np.float64(1.0) / np.float64(c)
+        if division == "native":
+            return f"({x}) / {const(c)}"
+        if f32:
+            return f"np.float32(({x}) * {const64(recip)})"
+        if division == "reciprocal":
+            return f"({x}) * {const(recip)}"
+        return f"_div({x}, {const(c)}, {const(recip)})"
+
     def divide(x, index):
         """Source of x / (slot index), exactly as a division (see the module docstring)."""
         s = spec.slots[index]
         if s[0] == "c":
-            c = np.float32(s[1]) if f32 else np.float64(s[1])
-            recip = np.float64(1.0) / np.float64(c)
-            if division == "native":
-                return f"({x}) / {const(c)}"
-            if f32:
-                return f"np.float32(({x}) * {const64(recip)})"
-            if division == "reciprocal":
-                return f"({x}) * {const(recip)}"
-            return f"_div({x}, {const(c)}, {const(recip)})"
+            return divide_by_constant(x, s[1])
         if f32 or division == "native":
             return f"({x}) / {at(lay.slot_row[index])}"
         if division == "reciprocal":
             return f"({x}) * {at(lay.recip_row[index])}"
         return f"_div({x}, {at(lay.slot_row[index])}, {at(lay.recip_row[index])})"
-
-    def divide_six(x):
-        six = np.float32(6) if f32 else np.float64(6)
-        recip = np.float64(1.0) / np.float64(six)
-        if division == "native":
-            return f"({x}) / {const(six)}"
-        if f32:
-            return f"np.float32(({x}) * {const64(recip)})"
-        if division == "reciprocal":
-            return f"({x}) * {const(recip)}"
-        return f"_div({x}, {const(six)}, {const(recip)})"
 
     zero = const(0.0)
     inert = CHAIN_ROWS * n
@@ -497,8 +490,8 @@ def generate_source(spec: Spec) -> str:
         zq, zu = at(lay.zq + d), at(lay.zu + d)
         r = [blk(k, d) for k in range(4)]
         acc = [blk(k, n_dof + d) for k in range(4)]
-        w(f"            z{d} = {zq} + {divide_six(f'dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))')}")
-        w(f"            {zu} = {zu} + {divide_six(f'dt * ({acc[0]} + {acc[3]} + two * ({acc[2]} + {acc[1]}))')}")
+        w(f"            z{d} = {zq} + {divide_by_constant(f'dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))', 6)}")
+        w(f"            {zu} = {zu} + {divide_by_constant(f'dt * ({acc[0]} + {acc[3]} + two * ({acc[2]} + {acc[1]}))', 6)}")
         w(f"            {zq} = z{d}")
         w(f"            ss{d} = {'ss_' if d == 0 else f'ss{d - 1}'} + z{d} * z{d}")
     w(f"            {at(lay.ss)} = ss{n_dof - 1}")
