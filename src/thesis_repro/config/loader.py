@@ -25,7 +25,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from thesis_repro.config.design_grid import grid_designs
+from thesis_repro.config.design_grid import design_grid, grid_designs
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_types
 
@@ -77,20 +77,9 @@ def absorber_switches() -> dict:
     return switches
 
 
-@functools.cache
-def _parsed_schema(path: Path, mtime_ns: int) -> dict:
-    return read_yaml(path)
-
-
-def read_schema(path: Path) -> dict:
-    """A schema file, parsed once per process (and again when it changes): the workflow
-    validates hundreds of case configurations while Snakemake reads it. A fresh copy each call."""
-    return copy.deepcopy(_parsed_schema(path, path.stat().st_mtime_ns))
-
-
 def fidelity_schema() -> dict:
     """The fidelities schema with the absorber types' switches added to its switch section."""
-    schema = read_schema(SCHEMA_DIR / "fidelities.schema.yaml")
+    schema = read_yaml(SCHEMA_DIR / "fidelities.schema.yaml")
     section = schema["additionalProperties"]["properties"]["switches"]
     for name, switch in absorber_switches().items():
         section["properties"][name] = switch.schema()
@@ -99,7 +88,7 @@ def fidelity_schema() -> dict:
 
 
 def _schema(name: str) -> dict:
-    return fidelity_schema() if name == "fidelities" else read_schema(SCHEMA_DIR / f"{name}.schema.yaml")
+    return fidelity_schema() if name == "fidelities" else read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
 
 
 def with_absorber_switch_defaults(fidelities: object) -> object:
@@ -299,6 +288,10 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
         if name not in fidelities:
             raise ConfigError(f"{source}: fidelities: {name!r} is not defined in {fidelities_file}; "
                               f"allowed: {', '.join(sorted(fidelities))}")
+    try:
+        design_grid(config)  # the study's baseline and speed ranges, before any job
+    except ConfigError as error:
+        raise ConfigError(f"{source}: {error}") from None
     return {**config, "model": model, "fidelity_table": fidelities, "design_table": designs,
             "sources": {"model": str(model_file), "fidelities": str(fidelities_file),
                         "designs": [str(p) for p in sources["designs"]]}}
