@@ -28,8 +28,12 @@ def test_tuning_improves_the_objective_inside_the_bounds(project_config):
 
 def test_tuned_design_is_confirmed_by_rk4(project_config):
     """The RK4 band sum of a tuned flywheel agrees with the steady state (measured 1e-4)."""
-    [(rpm, expected, rk4)] = verify(project_config, "flywheel_1", {"ODF": 3.411, "Lf": 0.3681}, [3000.0])
-    assert rk4 == pytest.approx(expected, rel=1e-3)
+    tuned = {"ODF": 3.411, "Lf": 0.3681}
+    [(rpm, expected, rk4), (rpm_2, expected_2, rk4_2)] = verify(project_config, "flywheel_1",
+                                                                [(tuned, 3000.0), (tuned, 4500.0)])
+    assert (rpm, rpm_2) == (3000.0, 4500.0)
+    assert rk4 == pytest.approx(expected, rel=1e-3) and rk4_2 == pytest.approx(expected_2, rel=1e-3)
+    assert abs(expected_2 / expected - 1) > 0.01  # two speeds, two different checks
 
 
 def test_bad_tuning_input_is_refused_before_any_evaluation(project_config):

@@ -28,7 +28,7 @@ from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
 from thesis_repro.frequency.steady_state import DEFAULT_MAX_FREQUENCY_HZ, steady_state, sweep
 from thesis_repro.model.absorbers.registry import absorber_type
-from thesis_repro.solver.simulate import simulate
+from thesis_repro.solver.simulate import divergence_error, simulate_many
 from thesis_repro.spectral import band_statistics
 
 
@@ -161,14 +161,18 @@ def tune(config: dict, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_
                         message=str(found.message))
 
 
-def verify(config: dict, design: str, parameters: dict, rpms, point: int = 19) -> list[tuple[float, float, float]]:
-    """Check a tuned design with the RK4 solver: ``(rpm, steady-state sum, RK4 sum)`` [rev/min,
-    in, in] at ``point`` for each speed of ``rpms`` (corrected fidelity, 150 revolutions)."""
-    tuned = with_parameters(config, design, parameters)
+def verify(config: dict, design: str, checks, point: int = 19) -> list[tuple[float, float, float]]:
+    """Check tuned designs with the RK4 solver: for each ``(parameters, rpm)`` of ``checks``
+    (tuned values in the type's units, speed in rev/min), ``(rpm, steady-state sum, RK4 sum)``
+    [rev/min, in, in] at ``point`` (corrected fidelity, 150 revolutions). The RK4 runs are one
+    batch (:func:`~thesis_repro.solver.simulate.simulate_many`: each lane bit for bit its own run);
+    a diverged run raises :class:`~thesis_repro.errors.DivergenceError`."""
+    cases = [case_config(with_parameters(config, design, parameters), design, float(rpm), "corrected")
+             for parameters, rpm in checks]
     rows = []
-    for rpm in np.asarray(rpms, dtype=np.float64):
-        case = case_config(tuned, design, float(rpm), "corrected")
+    for case, result in zip(cases, simulate_many(cases), strict=True):
+        if result.status == "diverged":
+            raise divergence_error(case, result)
         expected = steady_state(case, points=(point,)).statistics()[f"sum_{point}"]
-        rk4 = band_statistics(simulate(case).displacement[:, point - 1]).sum
-        rows.append((float(rpm), expected, rk4))
+        rows.append((case["rpm"], expected, band_statistics(result.displacement[:, point - 1]).sum))
     return rows

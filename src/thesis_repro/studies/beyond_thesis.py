@@ -29,7 +29,7 @@ from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_
 from thesis_repro.frequency.linear import linear_model
 from thesis_repro.frequency.modal import RigidBodyModeError, modes
 from thesis_repro.frequency.steady_state import steady_state, sweep
-from thesis_repro.frequency.tuning import band_energy, speed_grid, tune, verify
+from thesis_repro.frequency.tuning import band_energy, tune, verify
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, read_rows
 from thesis_repro.spectral import THESIS_POINTS
@@ -181,14 +181,17 @@ def tuning_dataset(config: dict, design: str, bounds: dict, ranges, n_speeds: in
     parameters = absorber_type(config["design_table"][design]["type"]).PARAMETERS
     best, found = [], {k: [] for k in ("objective", "start_objective", "baseline_objective", "check_rpm",
                                        "check_steady", "check_rk4", "evaluations")}
+    results, middles = [], []
     for low, high in ranges:
         result = tune(config, design, bounds, (low, high), n_speeds=n_speeds, max_evaluations=max_evaluations)
-        rpms = speed_grid((low, high), n_speeds)
-        middle = float(rpms[len(rpms) // 2])
-        [(rpm, steady, rk4)] = verify(config, design, result.parameters, [middle])
+        results.append(result)
+        middles.append(float(result.rpms[len(result.rpms) // 2]))
+    checks = verify(config, design, [(result.parameters, middle) for result, middle in zip(results, middles,
+                                                                                             strict=True)])
+    for result, (rpm, steady, rk4) in zip(results, checks, strict=True):
         best.append([float(result.parameters[n]) for n in names])
         for key, value in (("objective", result.objective), ("start_objective", result.start_objective),
-                           ("baseline_objective", band_energy(config, BASELINE_DESIGN, rpms)),
+                           ("baseline_objective", band_energy(config, BASELINE_DESIGN, result.rpms)),
                            ("check_rpm", rpm), ("check_steady", steady), ("check_rk4", rk4),
                            ("evaluations", result.evaluations)):
             found[key].append(value)
