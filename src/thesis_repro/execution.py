@@ -5,10 +5,12 @@ from __future__ import annotations
 import logging
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.errors import DivergenceError, WindowIncompleteError
 from thesis_repro.solver.batch import COMPILE_SECONDS
+from thesis_repro.solver.inputs import trajectory_key
 from thesis_repro.solver.simulate import divergence_error, simulate_many
 from thesis_repro.solver.window import check_window
 from thesis_repro.storage.layout import record_path, rpm_label
@@ -115,3 +117,40 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
                     "" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]")
         written.append(Path(output))
     return written
+
+
+#: Run statuses of a case whose trajectory was integrated (its kernel ran to the end or diverged).
+INTEGRATED_STATUSES = ("ok", "diverged", "window_incomplete")
+
+
+class IntegrationCount(NamedTuple):
+    """How often the trajectories of recorded runs were integrated.
+
+    ``runs``: the runs whose trajectory was integrated (:data:`INTEGRATED_STATUSES`);
+    ``trajectories``: their distinct trajectories (cases that differ only in their output window
+    share one: :func:`~thesis_repro.solver.inputs.trajectory_key`); ``integrations``: distinct
+    (trajectory, job) pairs — a job integrates each of its trajectories once
+    (:func:`thesis_repro.solver.batch.plan`), so a trajectory run by two jobs was integrated
+    twice; ``repeated``: one line per such trajectory (its runs' output paths).
+    """
+
+    runs: int
+    trajectories: int
+    integrations: int
+    repeated: tuple[str, ...]
+
+
+def count_integrations(runs: list[dict]) -> IntegrationCount:
+    """The :class:`IntegrationCount` of tracked ``runs`` (rows of
+    :meth:`thesis_repro.storage.tracking.Store.runs`, with ``parameters`` the case configuration).
+    A job is identified by its invocation, host name, process id and Slurm job id."""
+    jobs_of: dict[str, set] = {}
+    paths_of: dict[str, list[str]] = {}
+    integrated = [run for run in runs if run["status"] in INTEGRATED_STATUSES]
+    for run in integrated:
+        key = trajectory_key(run["parameters"])
+        jobs_of.setdefault(key, set()).add((run["invocation_id"], run["hostname"], run["pid"], run["slurm_job_id"]))
+        paths_of.setdefault(key, []).append(str(run["output_path"]))
+    repeated = tuple(f"{len(jobs_of[key])} jobs: {', '.join(sorted(paths_of[key]))}"
+                     for key in jobs_of if len(jobs_of[key]) > 1)
+    return IntegrationCount(len(integrated), len(jobs_of), sum(map(len, jobs_of.values())), repeated)

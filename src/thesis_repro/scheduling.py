@@ -9,7 +9,8 @@ variant runs of the published tables (``runs/{fidelity}/{design}/{variant}/{rpm}
 :func:`case_batches` groups them by (fidelity, speed) — every design, variant and ablation case
 at one speed in one job, which the lane-batched solver integrates together
 (:func:`thesis_repro.execution.solve_cases`) — and splits a group only when it holds more than
-``max_cases_per_job`` cases (into equal parts). A job then carries enough work for its start-up
+``max_cases_per_job`` cases (into about equal parts, never splitting the output windows of one
+trajectory, so that no trajectory is integrated twice). A job then carries enough work for its start-up
 (a few seconds locally, more under Slurm: docs/cluster.md) to be a small fraction, and the
 number of jobs follows from the batch size. Outputs stay one NetCDF file and run record per case.
 
@@ -31,7 +32,7 @@ from thesis_repro.config.case import config_hash
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
 from thesis_repro.reproduction.run_plan import RunPlan, build_plan
-from thesis_repro.solver.inputs import window_steps
+from thesis_repro.solver.inputs import trajectory_key, window_steps
 from thesis_repro.storage.layout import rpm_label, run_file
 from thesis_repro.studies.ablation import ablated_switches, ablation_directory, ablation_plan
 from thesis_repro.studies.settings import ReportSettings
@@ -104,7 +105,8 @@ def case_steps(case: dict) -> int:
 
 def case_batches(cases: dict[str, dict], max_cases: int) -> list[CaseBatch]:
     """The simulation jobs of ``cases`` (case file → configuration): one per fidelity and speed,
-    split into equal parts of at most ``max_cases`` cases; files sorted within a batch."""
+    split into about equal parts of about ``max_cases`` cases at most, each trajectory whole
+    (:func:`_split`: a part may exceed ``max_cases`` by less than one trajectory's windows)."""
     if max_cases < 1:
         raise ConfigError(f"max_cases_per_job: must be an integer >= 1, not {max_cases!r}")
     groups: dict[tuple[str, float], list[str]] = {}
@@ -114,13 +116,27 @@ def case_batches(cases: dict[str, dict], max_cases: int) -> list[CaseBatch]:
     for (fidelity, rpm), files in sorted(groups.items()):
         files = sorted(files)
         fingerprint = hashlib.sha256("\n".join(f"{f} {config_hash(cases[f])}" for f in files).encode()).hexdigest()
-        parts = math.ceil(len(files) / max_cases)
-        for part in range(parts):
-            chunk = tuple(files[part * len(files) // parts:(part + 1) * len(files) // parts])
+        for part, chunk in enumerate(_split(files, cases, math.ceil(len(files) / max_cases))):
             name = f"simulate_{_identifier(fidelity)}_{_identifier(rpm_label(rpm))}_{part}"
             batches.append(CaseBatch(name, fidelity, rpm, chunk, sum(case_steps(cases[f]) for f in chunk),
                                      fingerprint))
     return batches
+
+
+def _split(files: list[str], cases: dict[str, dict], parts: int) -> list[tuple[str, ...]]:
+    """``files`` in ``parts`` chunks of about equal size, in order, with every trajectory (the
+    cases that differ only in their output window: :func:`~thesis_repro.solver.inputs.trajectory_key`)
+    whole in one chunk, so that no trajectory is integrated by two jobs. A trajectory goes to
+    the chunk where its first file would fall in an even split."""
+    trajectories: dict[str, list[str]] = {}
+    for file in files:
+        trajectories.setdefault(trajectory_key(cases[file]), []).append(file)
+    chunks: list[list[str]] = [[] for _ in range(parts)]
+    placed = 0
+    for members in trajectories.values():
+        chunks[placed * parts // len(files)].extend(members)
+        placed += len(members)
+    return [tuple(chunk) for chunk in chunks if chunk]
 
 
 def batch_named(batches: list[CaseBatch], name: str) -> CaseBatch:
@@ -146,7 +162,12 @@ RUNTIME_US_PER_STEP = 2.0
 RUNTIME_START_UP_S = 60.0
 
 
-def batch_runtime_minutes(batch: CaseBatch) -> int:
-    """The runtime [min] to request for ``batch`` (Slurm's ``-t``): its step bound at
+def runtime_minutes(steps: int) -> int:
+    """The runtime [min] to request for a job of ``steps`` RK4 case-steps (Slurm's ``-t``): at
     :data:`RUNTIME_US_PER_STEP` plus :data:`RUNTIME_START_UP_S`, rounded up, at least 5."""
-    return max(5, math.ceil((RUNTIME_START_UP_S + batch.steps * RUNTIME_US_PER_STEP * 1e-6) / 60))
+    return max(5, math.ceil((RUNTIME_START_UP_S + steps * RUNTIME_US_PER_STEP * 1e-6) / 60))
+
+
+def batch_runtime_minutes(batch: CaseBatch) -> int:
+    """The runtime [min] to request for ``batch``: :func:`runtime_minutes` of its step bound."""
+    return runtime_minutes(batch.steps)

@@ -9,6 +9,7 @@ import pytest
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.scheduling import batch_named, batch_runtime_minutes, case_batches, workflow_cases
+from thesis_repro.solver.inputs import trajectory_key
 from thesis_repro.studies.settings import load_report_settings
 
 
@@ -41,17 +42,36 @@ def test_a_batch_holds_the_cases_of_one_fidelity_and_speed(cases):
         assert len(designs) > 1  # designs, variants and ablation cases together
 
 
-def test_a_large_group_is_split_into_equal_parts_with_one_fingerprint(cases):
+def _trajectories(cases) -> dict[str, list[str]]:
+    """Case files by trajectory (cases differing only in their output window)."""
+    by_key: dict[str, list[str]] = {}
+    for file, case in cases.cases.items():
+        by_key.setdefault(trajectory_key(case), []).append(file)
+    return by_key
+
+
+def test_a_large_group_is_split_into_about_equal_parts_with_one_fingerprint(cases):
+    trajectories = _trajectories(cases)
+    widest = max(len(files) for files in trajectories.values())
+    assert widest >= 3  # the published tables' window variants share trajectories (else the test is empty)
     whole = {(b.fidelity, b.rpm): b for b in case_batches(cases.cases, max_cases=10_000)}
     split = case_batches(cases.cases, max_cases=7)
-    assert all(len(b.files) <= 7 for b in split)
+    assert all(len(b.files) < 7 + widest for b in split)
     for key, batch in whole.items():
         parts = [b for b in split if (b.fidelity, b.rpm) == key]
         assert sorted(f for p in parts for f in p.files) == sorted(batch.files)
-        assert max(len(p.files) for p in parts) - min(len(p.files) for p in parts) <= 1
+        assert len(parts) > 1 and max(len(p.files) for p in parts) - min(len(p.files) for p in parts) <= 2 * widest
         assert {p.fingerprint for p in parts} == {batch.fingerprint}  # another batch size re-runs nothing
         assert len({p.name for p in parts}) == len(parts)
-    assert len(case_batches(cases.cases, max_cases=1)) == len(cases.cases)  # negative control: one case a job
+
+
+def test_no_trajectory_is_split_between_two_jobs(cases):
+    trajectories = _trajectories(cases)
+    for max_cases in (1, 5, 7, 24):
+        job_of = {f: b.name for b in case_batches(cases.cases, max_cases=max_cases) for f in b.files}
+        assert all(len({job_of[f] for f in files}) == 1 for files in trajectories.values()), max_cases
+    # one trajectory a job at the smallest size: fewer jobs than cases, as many as trajectories
+    assert len(case_batches(cases.cases, max_cases=1)) == len(trajectories) < len(cases.cases)
 
 
 def test_a_changed_case_changes_only_its_groups_fingerprint(cases):

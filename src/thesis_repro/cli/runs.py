@@ -13,6 +13,7 @@ from pathlib import Path
 
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, TrackingError
+from thesis_repro.execution import count_integrations
 from thesis_repro.reproduction.comparison import change_text
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.tracking.records import rebuild
@@ -272,6 +273,27 @@ def command_invocations(args: argparse.Namespace) -> int:
     return 0
 
 
+def command_integrations(args: argparse.Namespace) -> int:
+    """``thesis-repro runs integrations``: how often the trajectories of one invocation's runs
+    were integrated (once each, unless a trajectory's windows ran in two jobs)."""
+    store = _store_of(args)
+    invocation = args.invocation
+    if invocation is None:
+        ids = [i["id"] for i in store.invocations()]
+        if not ids:
+            print(f"no workflow invocations in {store.path}")
+            return 0
+        invocation = ids[-1]
+    count = count_integrations(store.runs(invocation=invocation))
+    verdict = "every trajectory integrated once" if not count.repeated else \
+        f"{len(count.repeated)} trajectories integrated more than once"
+    print(f"invocation {invocation}: {count.runs} case runs, {count.trajectories} trajectories, "
+          f"{count.integrations} RK4 integrations ({verdict})")
+    for line in count.repeated:
+        print(f"  {line}")
+    return 1 if count.repeated else 0
+
+
 def command_rebuild(args: argparse.Namespace) -> int:
     """``thesis-repro runs rebuild``: recreate the tracking store from the run and invocation records."""
     results = args.results or Path(load_config(args.config).get("results_dir", "results"))
@@ -337,6 +359,15 @@ def add_commands(commands, add_config_argument) -> None:
     invocations.add_argument("--format", choices=("table", "json"), default=argparse.SUPPRESS, help="output format")
     add_db(invocations, subcommand=True)
     invocations.set_defaults(handler=_run_errors(command_invocations))
+    integrations = sub.add_parser(
+        "integrations", help="count the RK4 integrations of an invocation's runs (each trajectory once?)",
+        description="Count the runs of a workflow invocation, their distinct trajectories (cases that differ "
+                    "only in their output window share one) and the RK4 integrations (a trajectory per job it ran "
+                    "in); exit 1 if a trajectory was integrated more than once.")
+    integrations.add_argument("--invocation", type=int, metavar="N", default=None,
+                              help="workflow invocation N (default: the latest)")
+    add_db(integrations, subcommand=True)
+    integrations.set_defaults(handler=_run_errors(command_integrations))
     rebuild_parser = sub.add_parser(
         "rebuild", help="recreate the tracking store from the run and invocation records",
         description="Recreate the tracking store from the files alone: the run records beside the case files "
