@@ -20,4 +20,5 @@ rule all:
         ALL_TABLES,
         DIFF_OUTPUTS,
         REPORT_OUTPUT,
+        STUDY_OUTPUTS,
     default_target: True

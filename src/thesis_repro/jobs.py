@@ -18,6 +18,7 @@ from thesis_repro.config.loader import load_workflow_config
 from thesis_repro.errors import ConfigError, DivergenceError, TrackingError, WindowIncompleteError
 from thesis_repro.execution import run_cases
 from thesis_repro.report.build import build_report
+from thesis_repro.report.study_page import build_study_page
 from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff import compute_diff, write_diff_reports
 from thesis_repro.scheduling import batch_named, case_batches, max_cases_per_job, workflow_cases
@@ -197,6 +198,19 @@ def report_job(snakemake_config: dict, diff_json: str, output: str, log_path: st
         config = load_workflow_config(snakemake_config)
         build_report(config, results_root(diff_json, DIFF_JSON), Path(output))
         logger.info("%s", f"wrote {output}")
+
+    guarded_job(log_path, work)
+
+
+def study_page_job(snakemake_config: dict, page: str, table: str, best: str, log_path: str) -> None:
+    """The study page of the configuration's design grid (``page``, beside the report) with
+    its table ``table`` (``{results}/study/{grid}.csv``) and best designs ``best`` (``.json``)."""
+
+    def work():
+        config = load_workflow_config(snakemake_config)
+        results = results_root(table, Path("study") / Path(table).name)
+        build_study_page(config, results, Path(page), table, best)
+        logger.info("%s", f"wrote {page}, {table} and {best}")
 
     guarded_job(log_path, work)
 

@@ -121,7 +121,7 @@ def test_compare_answers_in_one_command(known, capsys):
     (["flywheel_7"], "DESIGN: 'flywheel_7' is not run by the workflow; allowed: free_end, flywheel_1, ideal_10"),
     (["flywheel_1", "--baseline", "ideal_1"], "--baseline: 'ideal_1' is not run by the workflow"),
     (["flywheel_1", "--fidelity", "exact"], "--fidelity: 'exact' is not run by the workflow"),
-    (["flywheel_1", "--range", "5000", "3000"], "--range: low 5000 must be below high 3000"),
+    (["flywheel_1", "--range", "5000", "3000"], "--range: low 5000 must not be above high 3000"),
 ])
 def test_bad_requests_are_one_line_naming_the_field(known, capsys, args, fragment):
     config_file, _, _ = known

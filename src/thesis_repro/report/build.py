@@ -14,6 +14,7 @@ from importlib import resources
 from pathlib import Path
 
 import jinja2
+from markupsafe import Markup
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.report import figures
@@ -128,17 +129,27 @@ def _numbered(sections: list[Section]) -> tuple[dict[str, str], dict[str, str]]:
     return tables, figures
 
 
-def render(sections: list[Section], provenance, title: str) -> str:
-    """The page's HTML."""
+#: The report's lead paragraph (trusted HTML).
+LEAD = Markup(
+    "W. S. Pope (1997), <em>Investigation of a Bending Vibration Absorber and, or Damper for an Internal "
+    "Combustion Engine Crankshaft</em> (M.S. thesis, University of Tennessee): every table and figure of "
+    "Chapters Two to Four regenerated from this project's runs, beside the published values, with the findings "
+    "of the reproduction audit, the corrected physics, and analyses beyond the thesis. Units: inch, "
+    "pound-force, second; FFT amplitudes in inch (PSPlot convention).")
+
+
+def render(sections: list[Section], provenance, title: str, lead: Markup = LEAD, catalogue: bool = True) -> str:
+    """The page's HTML: ``title``, the ``lead`` paragraph (trusted HTML), the contents (with the
+    thesis's tables and figures when ``catalogue``), the sections and the provenance footer."""
     tables, figures = _numbered(sections)
     environment = jinja2.Environment(loader=jinja2.PackageLoader("thesis_repro.report", "templates"),
                                      autoescape=jinja2.select_autoescape(["html", "j2"]),
                                      undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
-    contents = {"tables": [(n, TABLES[n], tables.get(str(n))) for n in sorted(TABLES)],
-                "figures": [(n, FIGURES[n], figures.get(str(n))) for n in sorted(FIGURES)],
+    contents = {"tables": [(n, TABLES[n], tables.get(str(n))) for n in sorted(TABLES)] if catalogue else [],
+                "figures": [(n, FIGURES[n], figures.get(str(n))) for n in sorted(FIGURES)] if catalogue else [],
                 "sections": [(s.anchor, s.title, [(sub.anchor, sub.title) for sub in s.subsections])
                              for s in sections]}
-    return environment.get_template(TEMPLATE).render(title=title, sections=[_section(s) for s in sections],
+    return environment.get_template(TEMPLATE).render(title=title, lead=lead, sections=[_section(s) for s in sections],
                                                      contents=contents, provenance=provenance)
 
 

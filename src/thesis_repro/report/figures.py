@@ -394,3 +394,42 @@ def grouped_bars(groups: list[str], series: dict, ylabel: str) -> str:
     axes.set_ylabel(ylabel)
     _legend(axes, ncol=2)
     return to_svg(figure)
+
+
+def change_maps(panels: dict, row_labels: list[str], column_labels: list[str], row_name: str, column_name: str,
+                colour_label: str) -> str:
+    """Heat maps of changes (dimensionless; negative is better) over a two-axis grid, one panel
+    per ``{title: array (rows, columns)}`` (NaN: no value, left blank), each cell annotated in
+    percent; one diverging colour scale centred at 0 for every panel (blue: lower, red: higher)."""
+    count = len(panels)
+    columns = min(3, count)
+    rows = int(np.ceil(count / columns))
+    width = max(2.8, 0.55 * len(column_labels) + 1.4)
+    height = 0.38 * len(row_labels) + 1.3
+    figure, axes_list = plt.subplots(rows, columns, figsize=(width * columns + 0.8, height * rows), squeeze=False)
+    values = np.concatenate([np.ravel(a) for a in panels.values()]) if panels else np.array([])
+    finite = values[np.isfinite(values)]
+    span = max(float(np.max(np.abs(finite))) if finite.size else 0.0, 1e-3)
+    norm = matplotlib.colors.TwoSlopeNorm(vcenter=0.0, vmin=-span, vmax=span)
+    image = None
+    for axes, (title, array) in zip(axes_list.flat, panels.items(), strict=False):
+        array = np.asarray(array, dtype=float)
+        image = axes.imshow(np.ma.masked_invalid(array), cmap="RdBu_r", norm=norm, aspect="auto")
+        for (i, j), value in np.ndenumerate(array):
+            if np.isfinite(value):
+                axes.text(j, i, f"{100 * value:+.0f}", ha="center", va="center", fontsize=6,
+                          color="white" if abs(value) > 0.6 * span else "black")
+        axes.set_xticks(range(len(column_labels)), column_labels, rotation=45, ha="right", fontsize=6)
+        axes.set_yticks(range(len(row_labels)), row_labels, fontsize=6)
+        axes.set_xlabel(column_name, fontsize=7)
+        axes.set_ylabel(row_name, fontsize=7)
+        axes.set_title(title, fontsize=8)
+        axes.grid(False)
+    for axes in axes_list.flat[count:]:
+        axes.set_visible(False)
+    figure.tight_layout()
+    if image is not None:
+        colourbar = figure.colorbar(image, ax=axes_list.ravel().tolist(), shrink=0.8)
+        colourbar.set_label(colour_label)
+        colourbar.ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
+    return to_svg(figure)

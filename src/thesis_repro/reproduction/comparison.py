@@ -292,8 +292,8 @@ def check_request(config: dict, designs, baseline: str, fidelity: str, points, s
     for point in points:
         if point not in THESIS_POINTS:
             raise ConfigError(f"--point: {point!r}; allowed: {', '.join(map(str, THESIS_POINTS))}")
-    if speed_range is not None and not speed_range[0] < speed_range[1]:
-        raise ConfigError(f"--range: low {speed_range[0]:g} must be below high {speed_range[1]:g} rev/min")
+    if speed_range is not None and not speed_range[0] <= speed_range[1]:
+        raise ConfigError(f"--range: low {speed_range[0]:g} must not be above high {speed_range[1]:g} rev/min")
 
 
 def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, fidelity: str = "corrected",

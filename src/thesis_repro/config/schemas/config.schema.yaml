@@ -55,3 +55,12 @@ properties:
         minProperties: 1
         description: "parameter -> list of values, each in the parameter's unit (in, lbf, s)"
         additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: number}}
+      baseline:
+        type: string
+        minLength: 1
+        description: "the design the study page compares every grid design with (one of the workflow's designs; default free_end)"
+      speed_ranges_rpm:
+        type: array
+        minItems: 1
+        description: "speed ranges [low, high] (rev/min) of the study page's maps and best designs (default: one range over all speeds)"
+        items: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
