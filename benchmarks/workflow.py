@@ -6,9 +6,11 @@ Runs ``snakemake -j CORES`` of the repository's Snakefile in an empty working di
 temporary one unless ``--workdir``), as a new user gets it, and prints
 
 * ``workflow_wall_s VALUE``: the wall time of the whole run [s];
-* ``rule_job_s rule=NAME jobs=N VALUE``: the summed time of the jobs of each rule [s]
-  (rules with numbered names, e.g. ``simulate_batch_3``, are summed under their stem),
-  from the time stamps of Snakemake's own log, largest first;
+* ``rule_job_s rule=NAME jobs=N VALUE``: the summed wall time of the jobs of each rule [s], and
+  ``rule_max_rss_mb rule=NAME jobs=N VALUE``: the largest peak memory of one of its jobs [MB]
+  (what a cluster allocation must hold beside Snakemake itself), and ``rule_longest_job_s
+  rule=NAME VALUE``, from Snakemake's own benchmark files of the jobs (``{results}/benchmarks/``:
+  ``{rule}.tsv``, or ``{rule}/{job}.tsv`` for a rule of several jobs), largest time first;
 * ``compile_s VALUE``: the time the simulation jobs spent generating, compiling or loading
   kernels (from the job logs), part of the job times above.
 
@@ -20,7 +22,7 @@ to measure a cold start.
 from __future__ import annotations
 
 import argparse
-import datetime as dt
+import csv
 import re
 import shutil
 import subprocess
@@ -31,28 +33,19 @@ from collections import defaultdict
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-STAMP = re.compile(r"^\[(\w{3} \w{3} +\d+ \d\d:\d\d:\d\d \d{4})\]$")
-START = re.compile(r"^(?:local)?rule (\S+):$")
-JOBID = re.compile(r"^\s+jobid: (\d+)$")
-FINISHED = re.compile(r"^Finished jobid: (\d+) \(Rule: (\S+)\)$")
 COMPILING = re.compile(r"\(\+ ([\d.]+) s compiling or loading the kernels\)")
 
 
-def job_times(log_text: str) -> dict[str, list[float]]:
-    """Seconds per job, grouped by rule stem, from a Snakemake log (start and finish stamps)."""
-    stamp, rule, started = None, None, {}
-    per_rule: dict[str, list[float]] = defaultdict(list)
-    for line in log_text.splitlines():
-        if match := STAMP.match(line):
-            stamp = dt.datetime.strptime(match.group(1), "%a %b %d %H:%M:%S %Y")
-        elif match := START.match(line):
-            rule = match.group(1)
-        elif (match := JOBID.match(line)) and rule is not None:
-            started[match.group(1)] = stamp
-            rule = None
-        elif (match := FINISHED.match(line)) and match.group(1) in started:
-            stem = re.sub(r"_\d+$", "", match.group(2))
-            per_rule[stem].append((stamp - started.pop(match.group(1))).total_seconds())
+def rule_benchmarks(directory: Path) -> dict[str, list[tuple[float, float]]]:
+    """``(s, max_rss MB)`` of every job, grouped by rule, from the benchmark files under
+    ``directory``: ``{rule}.tsv`` for a rule of one job, ``{rule}/{job}.tsv`` for the others."""
+    per_rule: dict[str, list[tuple[float, float]]] = defaultdict(list)
+    for path in sorted(directory.rglob("*.tsv")):
+        rule = path.relative_to(directory).parts[0].removesuffix(".tsv")
+        with path.open() as handle:
+            for row in csv.DictReader(handle, delimiter="\t"):
+                rss = float(row["max_rss"]) if row["max_rss"] not in ("", "-", "NA") else float("nan")
+                per_rule[rule].append((float(row["s"]), rss))
     return per_rule
 
 
@@ -77,8 +70,12 @@ def main() -> None:
         print(log[-3000:], file=sys.stderr)
         raise SystemExit(f"snakemake failed (exit {done.returncode}); log in {workdir}/benchmark-snakemake.log")
     print(f"workflow_wall_s {wall:.1f}")
-    for rule, times in sorted(job_times(log).items(), key=lambda item: -sum(item[1])):
-        print(f"rule_job_s rule={rule} jobs={len(times)} {sum(times):.0f}")
+    benchmarks = rule_benchmarks(workdir / "results" / "benchmarks")
+    for rule, jobs in sorted(benchmarks.items(), key=lambda item: -sum(s for s, _ in item[1])):
+        print(f"rule_job_s rule={rule} jobs={len(jobs)} {sum(s for s, _ in jobs):.1f}")
+    for rule, jobs in sorted(benchmarks.items()):
+        print(f"rule_max_rss_mb rule={rule} jobs={len(jobs)} {max(rss for _, rss in jobs):.0f}")
+        print(f"rule_longest_job_s rule={rule} {max(s for s, _ in jobs):.1f}")
     compile_s = sum(float(m.group(1)) for path in (workdir / "results" / "logs").rglob("*.log")
                     for m in COMPILING.finditer(path.read_text(errors="replace")))
     print(f"compile_s {compile_s:.1f}")

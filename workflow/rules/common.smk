@@ -9,10 +9,11 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
-from thesis_repro.scheduling import case_batches, max_cases_per_job, workflow_cases
+from thesis_repro.scheduling import case_batches, case_steps, max_cases_per_job, runtime_minutes, workflow_cases
 from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage import tracking
 from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
+from thesis_repro.studies.forensics import cases_of_files
 from thesis_repro.studies.settings import load_report_settings, report_settings_file
 
 try:
@@ -87,6 +88,13 @@ def forensics_fingerprint():
     the report is rebuilt when the search's findings change without depending on the search."""
     summary = Path(f"{RESULTS}/forensics/summary.json")
     return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
+
+
+def forensic_runtime(paths):
+    """The runtime [min] of the job of case files ``paths``: their RK4 step bound (the spaces'
+    windows, run lengths and steps differ), computed when the job is scheduled, not when the
+    workflow is parsed (the default target never builds the search's case configurations)."""
+    return lambda wildcards: runtime_minutes(sum(map(case_steps, cases_of_files(SETTINGS, FORENSIC_SPACES, paths))))
 
 
 def forensic_records(paths):

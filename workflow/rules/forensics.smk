@@ -28,8 +28,14 @@ for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
             f"forensics_cases_{forensic_index}"
         output:
             forensic_records(forensic_paths),
+        threads: 1
+        resources:
+            mem_mb=1100,  # as the simulation jobs (simulate.smk): the same case path
+            runtime=forensic_runtime(forensic_paths),
         log:
             f"{RESULTS}/logs/forensics/cases{forensic_index}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/forensics_cases/{forensic_index}.tsv"
         script:
             "../scripts/forensics_cases.py"
 
@@ -40,8 +46,14 @@ rule forensics_rank:
         RUN_PLAN.source,
     output:
         FORENSICS_OUTPUTS,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     log:
         f"{RESULTS}/logs/forensics/rank.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/forensics_rank.tsv"
     script:
         "../scripts/forensics_rank.py"
 

@@ -3,7 +3,9 @@
 # (results/ablation/{switch}/), the elastomer divergence evidence (results/findings/), and
 # the analyses beyond the thesis (results/beyond/). What they compute is config/report.yaml
 # (REPORT_SETTINGS, loaded in common.smk).
+from thesis_repro.config.design_grid import design_grid
 from thesis_repro.report.build import report_file, template_files
+from thesis_repro.report.study_page import study_page_file
 
 # the extra runs cover the designs and speeds the workflow runs (all of them for config/config.yaml)
 ABLATION_SWITCHES = list(WORKFLOW_CASES.ablation_plans)
@@ -14,6 +16,10 @@ BEYOND_OUTPUTS = [f"{RESULTS}/beyond/modes.nc", f"{RESULTS}/beyond/campbell.nc",
                   *(f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]),
                   *(f"{RESULTS}/beyond/tuning/{design}.nc" for design in TUNED_DESIGNS)]
 REPORT_OUTPUT = str(report_file(SETTINGS))
+# a design grid (config/studies/roller_map.yaml) gets a study page beside the report, with its table
+GRID = design_grid(SETTINGS)
+STUDY_OUTPUTS = [] if GRID is None else [str(study_page_file(SETTINGS)), f"{RESULTS}/study/{GRID.name}.csv",
+                                         f"{RESULTS}/study/{GRID.name}.json"]
 
 wildcard_constraints:
     tuned="|".join(TUNED_DESIGNS) or "^$",
@@ -36,11 +42,13 @@ for switch in ABLATION_SWITCHES:
         params:
             switch=switch,
         threads: 1
-        resources:
+        resources:  # measured 305 MB, 6 s (the longest of 12) (results/benchmarks/, docs/cluster.md)
             mem_mb=1000,
-            runtime=10,
+            runtime=5,
         log:
             f"{RESULTS}/logs/ablation/{switch}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/ablation/{switch}.tsv"
         script:
             "../scripts/ablation.py"
 
@@ -53,11 +61,13 @@ rule elastomer_divergence:
     params:
         designs=SETTINGS["designs"],
     threads: 1
-    resources:
+    resources:  # measured 292 MB, 4 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1000,
-        runtime=10,
+        runtime=5,
     log:
         f"{RESULTS}/logs/findings/elastomer_divergence.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/elastomer_divergence.tsv"
     script:
         "../scripts/elastomer_divergence.py"
 
@@ -71,11 +81,13 @@ rule beyond_modes:
     params:
         designs=SETTINGS["designs"],  # re-run when the workflow's designs change
     threads: 1
-    resources:
+    resources:  # measured 258 MB, 27 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1000,
-        runtime=20,
+        runtime=5,
     log:
         f"{RESULTS}/logs/beyond/modes.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond_modes.tsv"
     script:
         "../scripts/beyond_modes.py"
 
@@ -88,11 +100,13 @@ rule beyond_agreement:
     params:
         designs=SETTINGS["designs"],
     threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=30,
+    resources:  # measured 504 MB, 7 s (results/benchmarks/, docs/cluster.md)
+        mem_mb=1100,
+        runtime=5,
     log:
         f"{RESULTS}/logs/beyond/agreement.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond_agreement.tsv"
     script:
         "../scripts/beyond_agreement.py"
 
@@ -103,11 +117,13 @@ rule beyond_sweep:
     output:
         f"{RESULTS}/beyond/sweep/{{design}}.nc",
     threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=30,
+    resources:  # measured 646 MB, 15 s (the longest of 17) (results/benchmarks/, docs/cluster.md)
+        mem_mb=1200,
+        runtime=5,
     log:
         f"{RESULTS}/logs/beyond/sweep/{{design}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond_sweep/{{design}}.tsv"
     script:
         "../scripts/beyond_sweep.py"
 
@@ -118,11 +134,13 @@ rule beyond_tuning:
     output:
         f"{RESULTS}/beyond/tuning/{{tuned}}.nc",
     threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=60,
+    resources:  # measured 565 MB, 82 s (the longest of 3) (results/benchmarks/, docs/cluster.md)
+        mem_mb=1100,
+        runtime=10,
     log:
         f"{RESULTS}/logs/beyond/tuning/{{tuned}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/beyond_tuning/{{tuned}}.tsv"
     script:
         "../scripts/beyond_tuning.py"
 
@@ -147,10 +165,37 @@ rule report:
         # not an input, so that the default target never schedules the search (forensics.smk)
         forensics=lambda wildcards: forensics_fingerprint(),
     threads: 1
-    resources:
-        mem_mb=1500,
-        runtime=20,
+    resources:  # measured 346 MB, 26 s (results/benchmarks/, docs/cluster.md)
+        mem_mb=1000,
+        runtime=5,
     log:
         f"{RESULTS}/logs/report.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/report.tsv"
     script:
         "../scripts/report.py"
+
+
+if GRID is not None:
+
+    rule study_page:
+        input:
+            ALL_TABLES,
+            # the run records of the compared plain runs say why a case has no value
+            [str(record_path(f"{RESULTS}/{run_file(f, d, rpm)}")) for f in SETTINGS["fidelities"]
+             for d in [GRID.baseline, *GRID.designs] for rpm in SETTINGS["speeds_rpm"]],
+            template_files(),
+        output:
+            page=STUDY_OUTPUTS[0],
+            table=STUDY_OUTPUTS[1],
+            best=STUDY_OUTPUTS[2],
+        threads: 1
+        resources:  # measured 299 MB, 4 s for a 2 x 2 grid (results/benchmarks/, docs/cluster.md)
+            mem_mb=1000,
+            runtime=5,
+        log:
+            f"{RESULTS}/logs/study_page.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/study_page.tsv"
+        script:
+            "../scripts/study_page.py"

@@ -17,13 +17,15 @@ for batch in CASE_BATCHES:
             cases_sha256=batch.fingerprint,  # re-run the speed's cases when a case's configuration changes
         threads: 1  # the kernel is single-threaded; two jobs share the two cores under -j2
         resources:
-            # measured peak RSS (/usr/bin/time -v): the job's script 280 MB for 1 and for 12 cases,
-            # 312 MB for a full 4096-sample case, plus Snakemake inside the allocation 300 MB;
-            # the rest is headroom for the lane-batched solver
-            mem_mb=1000,
+            # measured peak RSS of the job's script (results/benchmarks/simulate/): 306-559 MB for
+            # the full reproduction's jobs of 25-60 cases, plus Snakemake inside the allocation
+            # 300 MB, plus 25 % (docs/cluster.md)
+            mem_mb=1100,
             # the batch's RK4 step bound at 2 µs/step (3x the measured 0.67) + 60 s start-up
             runtime=batch_runtime_minutes(batch),
         log:
             f"{RESULTS}/logs/simulate/{batch.name}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/simulate/{batch.name}.tsv"
         script:
             "../scripts/simulate.py"

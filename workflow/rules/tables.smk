@@ -25,11 +25,13 @@ rule design_tables:
     params:
         files=lambda wildcards: TABLE_FILES[wildcards.fidelity],
     threads: 1
-    resources:
-        mem_mb=1000,  # Snakemake 300 MB + the job's script ~300 MB (as measured for a simulation job)
-        runtime=15,
+    resources:  # measured 263 MB, 6 s (results/benchmarks/, docs/cluster.md)
+        mem_mb=1000,
+        runtime=5,
     log:
         f"{RESULTS}/logs/tables/{{fidelity}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/design_tables/{{fidelity}}.tsv"
     script:
         "../scripts/design_tables.py"
 
@@ -46,10 +48,12 @@ rule diff:
         markdown=DIFF_OUTPUTS[0],
         json=DIFF_OUTPUTS[1],
     threads: 1
-    resources:
+    resources:  # measured 294 MB, 5 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1000,
-        runtime=10,
+        runtime=5,
     log:
         f"{RESULTS}/logs/diff.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/diff.tsv"
     script:
         "../scripts/diff.py"

@@ -439,10 +439,10 @@ def case_jobs(spaces: list[SearchSpace], fidelity: str = "thesis", extra: list[s
     return jobs
 
 
-def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Path | str, paths: list[str],
-                       store=None) -> list[Path]:
-    """Validate the cases ``paths`` (relative to ``{results}/forensics``; every window must fit),
-    then simulate them through :func:`thesis_repro.execution.run_cases` with run records."""
+def cases_of_files(config: dict, spaces: list[SearchSpace], paths: list[str]) -> list[dict]:
+    """The validated case configurations of the case files ``paths`` (relative to
+    ``{results}/forensics``); ConfigError naming the file for an unknown file or a window that
+    cannot fill."""
     plan = build_plan(config)
     index = {candidate_file(plan.fidelity, c, rpm): (c, rpm) for s in spaces for c in s.candidates for rpm in s.speeds}
     baselines = {}
@@ -460,6 +460,14 @@ def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Pat
         except ValueError as error:
             raise ConfigError(f"forensic case {path}: {error}") from None
         cases.append(case)
+    return cases
+
+
+def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Path | str, paths: list[str],
+                       store=None) -> list[Path]:
+    """Validate the cases ``paths`` (:func:`cases_of_files`), then simulate them through
+    :func:`thesis_repro.execution.run_cases` with run records."""
+    cases = cases_of_files(config, spaces, paths)
     root = forensics_directory(results_dir)
     return run_cases(cases, [root / p for p in paths], store=store, records=True)
 
