@@ -19,12 +19,12 @@ description: >-
 
 # Output windows (the listing's `If (T.le.0.7)` skip and its edits): 0.7 s is every listing's
 # skip and reproduces Ideal 1/10/100 at >= 3000 rev/min, Flywheels and Rollers 1-6; 0.9 s
-# reproduces the Free End (run by this same program with bdamp = 0) and Roller 9. (0.8 s, the
-# window of Rollers 7 and 8, a different program, is left out to keep the search within an hour
-# on the 2-core machine; add `- {t_skip: 0.8}` to search it: free once the batched kernel shares
-# trajectories.)
+# reproduces the Free End (run by this same program with bdamp = 0) and Roller 9; 0.8 s is the
+# window of Rollers 7 and 8 (another edit of the skip line). A window costs no integration: the
+# window-only variants of a candidate share its trajectory in the batched kernel.
 windows:
   - {t_skip: 0.7}
+  - {t_skip: 0.8}
   - {t_skip: 0.9}
 
 candidates:
