@@ -32,7 +32,8 @@ def assert_clean(done: subprocess.CompletedProcess, status: int) -> None:
 
 
 @pytest.mark.parametrize("args", [("--help",), *((name, "--help") for name in SUBCOMMANDS),
-                                  ("runs", "compare", "--help"), ("runs", "invocations", "--help")])
+                                  ("runs", "compare", "--help"), ("runs", "invocations", "--help"),
+                                  ("runs", "integrations", "--help")])
 def test_help_is_plain_text(args, tmp_path):
     done = thesis_repro(*args, cwd=tmp_path)
     assert_clean(done, 0)
@@ -45,6 +46,7 @@ def test_help_is_plain_text(args, tmp_path):
     (("runs",), 2),
     (("runs", "compare", "1", "2"), 2),
     (("runs", "invocations"), 2),
+    (("runs", "integrations"), 2),
     (("diff",), 2),
     (("report",), 2),
     (("stats", "missing.nc"), 2),
@@ -75,6 +77,9 @@ def test_every_command_with_results(small):
     assert "free_end" in runs.stdout
     assert_clean(thesis_repro("runs", "compare", "1", "2", *config, cwd=cwd), 0)
     assert_clean(thesis_repro("runs", "invocations", *config, cwd=cwd), 0)
+    integrations = thesis_repro("runs", "integrations", *config, cwd=cwd)
+    assert_clean(integrations, 0)
+    assert "every trajectory integrated once" in integrations.stdout
     diff = thesis_repro("diff", *config, cwd=cwd)
     assert diff.returncode in (0, 4) and "Traceback" not in diff.stderr  # 4: cells the small set does not compute
     assert "Computed vs published tables" in diff.stdout

@@ -1,4 +1,5 @@
 # Configuration: loaded and validated (workflow/schemas/) before any job is scheduled.
+import functools
 import hashlib
 import os
 import sys
@@ -13,7 +14,7 @@ from thesis_repro.scheduling import case_batches, case_steps, max_cases_per_job,
 from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage import tracking
 from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
-from thesis_repro.studies.forensics import cases_of_files
+from thesis_repro.studies.forensics import forensic_cases
 from thesis_repro.studies.settings import load_report_settings, report_settings_file
 
 try:
@@ -90,11 +91,19 @@ def forensics_fingerprint():
     return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
 
 
+@functools.cache
+def forensic_job_minutes():
+    """The runtime [min] of every forensic job (by its case files): its cases' RK4 step bound
+    (the spaces' windows, run lengths and steps differ). Computed once, when the first forensic
+    job is scheduled, not when the workflow is parsed: the default target never builds the
+    search's case configurations."""
+    cases = forensic_cases(SETTINGS, FORENSIC_SPACES)
+    return {paths: runtime_minutes(sum(case_steps(cases[path]) for path in paths)) for paths in FORENSIC_JOBS}
+
+
 def forensic_runtime(paths):
-    """The runtime [min] of the job of case files ``paths``: their RK4 step bound (the spaces'
-    windows, run lengths and steps differ), computed when the job is scheduled, not when the
-    workflow is parsed (the default target never builds the search's case configurations)."""
-    return lambda wildcards: runtime_minutes(sum(map(case_steps, cases_of_files(SETTINGS, FORENSIC_SPACES, paths))))
+    """The runtime of the forensic job of ``paths`` as a resource callable (:func:`forensic_job_minutes`)."""
+    return lambda wildcards: forensic_job_minutes()[tuple(paths)]
 
 
 def forensic_records(paths):

@@ -275,19 +275,18 @@ def command_invocations(args: argparse.Namespace) -> int:
 
 def command_integrations(args: argparse.Namespace) -> int:
     """``thesis-repro runs integrations``: how often the trajectories of one invocation's runs
-    were integrated (once each, unless a trajectory's windows ran in two jobs)."""
+    (default the latest; every run of a store without invocations) were integrated (once each,
+    unless a trajectory's windows ran in two jobs)."""
     store = _store_of(args)
     invocation = args.invocation
     if invocation is None:
         ids = [i["id"] for i in store.invocations()]
-        if not ids:
-            print(f"no workflow invocations in {store.path}")
-            return 0
-        invocation = ids[-1]
+        invocation = ids[-1] if ids else None
     count = count_integrations(store.runs(invocation=invocation))
     verdict = "every trajectory integrated once" if not count.repeated else \
         f"{len(count.repeated)} trajectories integrated more than once"
-    print(f"invocation {invocation}: {count.runs} case runs, {count.trajectories} trajectories, "
+    which = f"invocation {invocation}" if invocation is not None else "all runs (no workflow invocation recorded)"
+    print(f"{which}: {count.runs} case runs, {count.trajectories} trajectories, "
           f"{count.integrations} RK4 integrations ({verdict})")
     for line in count.repeated:
         print(f"  {line}")
@@ -365,7 +364,7 @@ def add_commands(commands, add_config_argument) -> None:
                     "only in their output window share one) and the RK4 integrations (a trajectory per job it ran "
                     "in); exit 1 if a trajectory was integrated more than once.")
     integrations.add_argument("--invocation", type=int, metavar="N", default=None,
-                              help="workflow invocation N (default: the latest)")
+                              help="workflow invocation N (default: the latest, or every run if none is recorded)")
     add_db(integrations, subcommand=True)
     integrations.set_defaults(handler=_run_errors(command_integrations))
     rebuild_parser = sub.add_parser(
