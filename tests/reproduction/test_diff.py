@@ -178,7 +178,7 @@ def test_an_outside_cell_takes_precedence_over_a_missing_one(project_config, tab
 def test_unreproducible_and_blank_cells_are_reported_with_the_reason(project_config, table3, tmp_path):
     diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
     low = find(diff, 3, "ideal_10", 1500, 19, "sum")
-    assert low.as_run.status == "unreproducible" and "not reproduced by any bdamp" in low.as_run.reason
+    assert low.as_run.status == "unreproducible" and "the forensic search" in low.as_run.reason
     assert low.as_printed.value is not None         # the listing's run exists, and is compared
     blank = find(diff, 3, "free_end", 6000, 10, "sum")
     assert blank.as_run.status == "blank"

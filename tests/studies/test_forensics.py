@@ -144,3 +144,15 @@ def test_not_run_candidates_are_counted(project_config, tmp_path):
 def test_shipped_spaces_live_in_the_defaults():
     assert sorted(p.name for p in FORENSICS_DIR.glob("*.yaml")) == [
         "elastomer_1.yaml", "elastomer_2.yaml", "ideal_10.yaml", "ideal_100.yaml"]
+
+
+def test_every_searched_block_says_what_was_searched(project_config):
+    """A block the search did not reproduce stays unreproducible, its reason naming the space file
+    and its size (from the declared spaces, so the reason cannot fall behind a changed space)."""
+    plan = build_plan(project_config)
+    for space in load_spaces(project_config, runs=list(plan.titles)):
+        for rpm in space.speeds:
+            resolution = plan.resolve(space.block, "as_run", rpm)
+            assert resolution.status == "unreproducible"
+            expected = f"config/forensics/{space.block}.yaml: {len(space.candidates)} candidates, {space.size} cases"
+            assert expected in resolution.reason, (space.block, rpm, resolution.reason)

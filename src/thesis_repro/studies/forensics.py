@@ -63,6 +63,7 @@ __all__ = [
     "SearchSpace",
     "baseline_files",
     "case_jobs",
+    "cases_of_files",
     "forensic_cases",
     "forensics_directory",
     "load_spaces",

@@ -61,14 +61,17 @@ runs:
     as_run:
       design: ideal_10
       rpm:
-        1500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
-        2000: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
-        2500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
+        1500: {unreproducible: &ideal_10_searched "not reproduced: the forensic search (config/forensics/ideal_10.yaml: 58 candidates, 232 cases) found no candidate within tolerance; the nearest, bdamp = 100 with the forces from the first stage at T_skip 0.7 s, is 16.4 % off at most, 4.9 % on average (results/forensics/ideal_10.csv)"}
+        2000: {unreproducible: *ideal_10_searched}
+        2500: {unreproducible: *ideal_10_searched}
         # Our finding, not the audit's: the bit-exact port gives 2.178432, 0.139583, 1.670965,
         # 0.075867 (bdamp 10, T_skip 0.7), up to 0.24 % off; T_skip 0.75-0.9, bdamp 1 or 100 and
         # the none/velocity translational terms are 0.3-16 % off, and the printed max 10th lies
         # outside the range of every bdamp from 1 to 100.
-        3500: {unreproducible: "not reproduced: bdamp 10 at T_skip 0.7 is up to 0.24 % off and no bdamp (1-100), window (0.7-0.9 s) or damper-term variant tried matches; the printed max 10th exceeds the values of both bdamp 1 and 100"}
+        # At 3500 rev/min three of the four printed cells are within 0.07 % of a bdamp = 100 run (the
+        # max 10th 0.67 % off): a row of the bdamp = 100 run printed in the bdamp = 10 table, or a
+        # typo, rather than another program.
+        3500: {unreproducible: "not reproduced: bdamp 10 at T_skip 0.7 is up to 0.24 % off; the forensic search (config/forensics/ideal_10.yaml: 58 candidates, 232 cases) found no candidate within tolerance (results/forensics/ideal_10.csv); the printed max 10th exceeds the values of both bdamp 1 and 100"}
       note: bdamp = 10, T_skip = 0.7 s (3000 RPM and up, except 3500)
     as_printed: {design: ideal_10, note: "bdamp = 10, T_skip = 0.7 s"}
 
@@ -77,9 +80,9 @@ runs:
     as_run:
       design: ideal_100
       rpm:
-        1500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
-        2000: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
-        2500: {unreproducible: "not reproduced by any bdamp, window or damper-term variant tried (REPRODUCTION-NOTES)"}
+        1500: {unreproducible: &ideal_100_searched "not reproduced: the forensic search (config/forensics/ideal_100.yaml: 58 candidates, 174 cases) found no candidate within tolerance; the nearest, bdamp = 10 with the text's firing order at T_skip 0.8 s, is 38.2 % off at most, 13.5 % on average (results/forensics/ideal_100.csv)"}
+        2000: {unreproducible: *ideal_100_searched}
+        2500: {unreproducible: *ideal_100_searched}
       note: bdamp = 100, T_skip = 0.7 s (3000 RPM and up)
     as_printed: {design: ideal_100, note: "bdamp = 100, T_skip = 0.7 s"}
 
@@ -105,16 +108,26 @@ runs:
   elastomer_1:
     title: Elastomer Design 1
     requires: elastomer
-    as_run: &elastomer_diverges
+    as_run:
+      unreproducible: >-
+        the printed elastomer program diverges to Inf/NaN within ~35 steps (REPRODUCTION-NOTES), and
+        the forensic search (config/forensics/elastomer_1.yaml: 66 candidates, 660 cases; 62 of them
+        diverge) found no candidate within tolerance; the nearest is 582 % off at most, 47 % on
+        average (results/forensics/elastomer_1.csv)
+    as_printed: &elastomer_diverges
       unreproducible: >-
         the printed elastomer program diverges to Inf/NaN within ~35 steps: the disk-ring
         beam element is far too stiff for dt = 1 us (omega*dt ~ 4.5 > 2.83, the RK4 limit)
         (REPRODUCTION-NOTES)
-    as_printed: *elastomer_diverges
   elastomer_2:
     title: Elastomer Design 2
     requires: elastomer
-    as_run: *elastomer_diverges
+    as_run:
+      unreproducible: >-
+        the printed elastomer program diverges to Inf/NaN within ~35 steps (REPRODUCTION-NOTES), and
+        the forensic search (config/forensics/elastomer_2.yaml: 132 candidates, 1320 cases; 124 of
+        them diverge) found no candidate within tolerance; the nearest is 929 % off at most, 117 % on
+        average (results/forensics/elastomer_2.csv)
     as_printed: *elastomer_diverges
 
   # Rollers: the roller listing has the `T <= 0.7` skip commented out (window from the
