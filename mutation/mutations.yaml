@@ -328,3 +328,29 @@
   replace: "\"git_commit\": commit or \"unknown\""
   tests: [tests/storage/test_netcdf_metadata.py]
   why: an uninformative fallback instead of the explicit 'not a git checkout' (the copy is no checkout)
+
+# ---------------------------------------------------------------- scheduling, tracking, studies
+- id: scheduling-split-by-file
+  file: scheduling.py
+  find: "trajectories.setdefault(trajectory_key(cases[file]), []).append(file)"
+  replace: "trajectories.setdefault(file, []).append(file)"
+  tests: [tests/scheduling/test_batches.py::test_no_trajectory_is_split_between_two_jobs]
+  why: a split job group cuts a trajectory's windows apart, so two jobs integrate it twice
+- id: integrations-ignore-the-job
+  file: execution.py
+  find: "jobs_of.setdefault(key, set()).add((run[\"invocation_id\"], run[\"hostname\"], run[\"pid\"], run[\"slurm_job_id\"]))"
+  replace: "jobs_of.setdefault(key, set()).add(run[\"invocation_id\"])"
+  tests: [tests/scheduling/test_integration_count.py]
+  why: a trajectory integrated by two jobs would be counted once, hiding the repeated work
+- id: study-best-is-the-worst
+  file: studies/design_map.py
+  find: "return min(candidates, key=lambda c: c.relative) if candidates else None"
+  replace: "return max(candidates, key=lambda c: c.relative) if candidates else None"
+  tests: [tests/workflow/test_roller_map.py::test_a_diverged_grid_design_cannot_win_a_range]
+  why: the study page would name the worst design of a range as its best
+- id: study-incomplete-design-may-win
+  file: studies/design_map.py
+  find: "candidates = [c for c in self.cells if c.complete and c.relative is not None]"
+  replace: "candidates = [c for c in self.cells if c.relative is not None]"
+  tests: [tests/workflow/test_roller_map.py::test_a_diverged_grid_design_cannot_win_a_range]
+  why: a design that diverged at some speeds of a range could win it on the speeds it survived

@@ -109,13 +109,14 @@ def test_a_diverged_grid_design_cannot_win_a_range():
     from thesis_repro.config.design_grid import DesignGrid
     from thesis_repro.studies.design_map import MapCell, RangeMap
 
-    grid = DesignGrid("g", "roller_1", (("ODR", (0.7, 0.74)),), {"g_0": (0,), "g_1": (1,)}, "free_end",
-                      ((4000.0, 5000.0),))
+    grid = DesignGrid("g", "roller_1", (("ODR", (0.7, 0.72, 0.74)),), {"g_0": (0,), "g_1": (1,), "g_2": (2,)},
+                      "free_end", ((4000.0, 5000.0),))
     cells = (MapCell("g_0", (0,), 1.0, 2.0, 1, 2, "diverged"),  # -50 % over one of two speeds only
-             MapCell("g_1", (1,), 1.8, 2.0, 2, 2, "ok"))
+             MapCell("g_1", (1,), 1.8, 2.0, 2, 2, "ok"),        # -10 %: the best complete design
+             MapCell("g_2", (2,), 2.1, 2.0, 2, 2, "ok"))        # +5 %
     ranged = RangeMap("thesis", 19, "sum", (4000.0, 5000.0), cells)
     assert ranged.best.design == "g_1"
-    np.testing.assert_allclose(ranged.changes(grid.shape), [-0.5, -0.1])
+    np.testing.assert_allclose(ranged.changes(grid.shape), [-0.5, -0.1, 0.05])
     assert RangeMap("thesis", 19, "sum", (4000.0, 5000.0), cells[:1]).best is None
 
 
