@@ -61,7 +61,7 @@ runs:
     as_run:
       design: ideal_10
       rpm:
-        1500: {unreproducible: &ideal_10_searched "not reproduced: the forensic search (config/forensics/ideal_10.yaml: 58 candidates, 232 cases) found no candidate within tolerance; the nearest, bdamp = 100 with the forces from the first stage at T_skip 0.7 s, is 16.4 % off at most, 4.9 % on average (results/forensics/ideal_10.csv)"}
+        1500: {unreproducible: &ideal_10_searched "not reproduced: the forensic search (config/forensics/ideal_10.yaml: 58 candidates, 232 cases) found no candidate within tolerance; the best ranked (bdamp = 100, forces from the first stage, T_skip 0.7 s) has 13 of 16 cells outside, 16.4 % off at most; the smallest largest error is 15.9 % (bdamp = 1000 without the translational term) (results/forensics/ideal_10.csv)"}
         2000: {unreproducible: *ideal_10_searched}
         2500: {unreproducible: *ideal_10_searched}
         # Our finding, not the audit's: the bit-exact port gives 2.178432, 0.139583, 1.670965,
@@ -80,7 +80,7 @@ runs:
     as_run:
       design: ideal_100
       rpm:
-        1500: {unreproducible: &ideal_100_searched "not reproduced: the forensic search (config/forensics/ideal_100.yaml: 58 candidates, 174 cases) found no candidate within tolerance; the nearest, bdamp = 10 with the text's firing order at T_skip 0.8 s, is 38.2 % off at most, 13.5 % on average (results/forensics/ideal_100.csv)"}
+        1500: {unreproducible: &ideal_100_searched "not reproduced: the forensic search (config/forensics/ideal_100.yaml: 58 candidates, 174 cases) found no candidate within tolerance; the best ranked (bdamp = 10, the text's firing order, T_skip 0.8 s) has 22 of 24 cells outside, 38.2 % off at most; the smallest largest error is 37.0 % (bdamp = 1000, T_skip 0.8 s) (results/forensics/ideal_100.csv)"}
         2000: {unreproducible: *ideal_100_searched}
         2500: {unreproducible: *ideal_100_searched}
       note: bdamp = 100, T_skip = 0.7 s (3000 RPM and up)
@@ -112,8 +112,8 @@ runs:
       unreproducible: >-
         the printed elastomer program diverges to Inf/NaN within ~35 steps (REPRODUCTION-NOTES), and
         the forensic search (config/forensics/elastomer_1.yaml: 66 candidates, 660 cases; 62 of them
-        diverge) found no candidate within tolerance; the nearest is 582 % off at most, 47 % on
-        average (results/forensics/elastomer_1.csv)
+        diverge) found no candidate within tolerance; the best ranked has 74 of 78 cells outside
+        (582 % off at most), the smallest largest error is 546 % (results/forensics/elastomer_1.csv)
     as_printed: &elastomer_diverges
       unreproducible: >-
         the printed elastomer program diverges to Inf/NaN within ~35 steps: the disk-ring
@@ -126,8 +126,9 @@ runs:
       unreproducible: >-
         the printed elastomer program diverges to Inf/NaN within ~35 steps (REPRODUCTION-NOTES), and
         the forensic search (config/forensics/elastomer_2.yaml: 132 candidates, 1320 cases; 124 of
-        them diverge) found no candidate within tolerance; the nearest is 929 % off at most, 117 % on
-        average (results/forensics/elastomer_2.csv)
+        them diverge) found no candidate within tolerance; the best ranked has 76 of 80 cells outside
+        (929 % off at most), the smallest largest error is 30.7 % (the text's DL = 0.15 in, every cell
+        outside) (results/forensics/elastomer_2.csv)
     as_printed: *elastomer_diverges
 
   # Rollers: the roller listing has the `T <= 0.7` skip commented out (window from the
