@@ -54,6 +54,9 @@ def test_designs_lists_parameters_with_units(capsys):
     (["simulate", "free_end", "--rpm", "3000", "--set", "tskip=0.9"], "--set tskip"),
     (["simulate", "free_end", "--rpm", "6000", "--fidelity", "corrected", "--set", "n_samples=65536"],
      "do not fit"),
+    # Hypothesis's falsifying example: rpm / 60 underflows to 0 (was a ZeroDivisionError)
+    (["simulate", "free_end", "--rpm", "5e-324", "--fidelity", "corrected"], "rpm: 4.94066e-324 rev/min is too small"),
+    (["simulate", "free_end", "--rpm", "1e-40"], "not a finite float32 time; allowed: rpm > 2.67e-35"),
 ])
 def test_bad_arguments_exit_with_message_and_write_nothing(tmp_path, capsys, argv, fragment):
     output = tmp_path / "out.nc"

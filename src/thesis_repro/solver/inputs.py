@@ -30,8 +30,23 @@ MAX_STEPS = int(np.iinfo(np.int64).max)
 
 
 def run_end_time(case: dict) -> float:
-    """End of the run, T9 = revolutions / (rpm / 60) [s] (the listing's ``T9``)."""
-    return case["solver"]["revolutions"] / (case["rpm"] / 60.0)
+    """End of the run, T9 = revolutions / (rpm / 60) [s] (the listing's ``T9``).
+
+    Raises :class:`ConfigError` naming ``rpm`` and the smallest admissible speed when T9 is not a
+    finite time, here or in the kernel's working dtype (a speed so small that rpm / 60 underflows
+    or T9 overflows, e.g. 5e-324 rev/min)."""
+    revolutions, rpm = case["solver"]["revolutions"], case["rpm"]
+    dtype = np.float32 if case["switches"]["float32"] else np.float64
+    speed = rpm / 60.0
+    end = revolutions / speed if speed > 0 else math.inf
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore", under="ignore"):
+        kernel_end = dtype(revolutions) / (dtype(rpm) / dtype(60))
+    if not (math.isfinite(end) and np.isfinite(kernel_end)):
+        lowest = 60.0 * revolutions / float(np.finfo(dtype).max)
+        raise ConfigError(f"rpm: {rpm:g} rev/min is too small: the run end T9 = revolutions / (rpm / 60) is not a "
+                          f"finite {np.dtype(dtype).name} time; allowed: rpm > {lowest * 1.01:.3g} rev/min with "
+                          f"these solver settings ({revolutions} revolutions)")
+    return end
 
 
 def window_steps(case: dict) -> tuple[int, int]:
