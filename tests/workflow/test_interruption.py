@@ -59,8 +59,19 @@ def test_killed_workflow_reruns_to_the_uninterrupted_results(tmp_path, tmp_path_
     assert all(run["status"] != "running" for run in runs)
     assert {run["status"] for run in runs if run["invocation_id"] == invocations[0]["id"]} <= \
         {"ok", "failed", "interrupted"}
-    rerun = [run for run in runs if run["invocation_id"] == invocations[1]["id"]]
-    assert sorted((r["fidelity"], r["rpm"]) for r in rerun if r["status"] == "ok") == \
-        sorted((f, float(rpm)) for f in wf.FIDELITIES for rpm in wf.SPEEDS)
+    # the rerun ran every case the kill left without its file; a job that had finished before the
+    # signal (its case file complete and registered) keeps its file and its run of the killed invocation
+    rerun = {(r["fidelity"], r["rpm"]) for r in runs
+             if r["invocation_id"] == invocations[1]["id"] and r["status"] == "ok"}
+    assert {_case_of(target) for target in missing} <= rerun
     writers = feeding_runs(store, [tmp_path / t for t in wf.TARGETS])
-    assert all(run is not None and run["invocation_id"] == invocations[1]["id"] for run in writers.values())
+    for target in wf.TARGETS:
+        run = writers[str(tmp_path / target)]
+        assert run is not None and run["status"] == "ok", target  # every file has the finished run that wrote it
+        assert run["invocation_id"] == invocations[1]["id"] or target in present, (target, run["invocation_id"])
+
+
+def _case_of(target: str) -> tuple[str, float]:
+    """(fidelity, rpm) of a target ``results/runs/{fidelity}/{design}/{rpm}.nc``."""
+    parts = target.split("/")
+    return parts[2], float(parts[-1].removesuffix(".nc"))
