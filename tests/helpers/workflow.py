@@ -94,8 +94,12 @@ def run_and_kill(workdir: Path, signal_number: int, *args: str) -> tuple[int, li
     Returns the exit status and the target files that existed when the signal was sent.
     """
     log = open(workdir / f"killed-{signal_number}.log", "w")
+    # SIGINT at its default in snakemake: a suite started in the background by a shell without job
+    # control (`cmd &` in a script, some CI runners) inherits SIGINT ignored, and Python then never
+    # installs its KeyboardInterrupt handler, so the signal would do nothing
     process = subprocess.Popen(command(workdir, "-j2", *args), stdout=log, stderr=subprocess.STDOUT,
-                               start_new_session=True, env=environment())
+                               start_new_session=True, env=environment(),
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + TIMEOUT_S
     try:
         while not simulating_a_later_case(workdir):
