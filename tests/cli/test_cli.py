@@ -57,7 +57,10 @@ def test_designs_lists_parameters_with_units(capsys):
     # Hypothesis's falsifying example: rpm / 60 underflows to 0 (was a ZeroDivisionError)
     (["simulate", "free_end", "--rpm", "5e-324", "--fidelity", "corrected"], "rpm: 4.94066e-324 rev/min is too small"),
     (["simulate", "free_end", "--rpm", "1e-40"], "not a finite float32 time; allowed: rpm > 2.67e-35"),
+    # a speed beyond float32's range: refused by the window rule, with no RuntimeWarning on the way
+    (["simulate", "free_end", "--rpm", "1e40"], "allowed: 0 < rpm <= 6076.63 rev/min"),
 ])
+@pytest.mark.filterwarnings("error")  # a bad argument prints its one-line error and nothing else
 def test_bad_arguments_exit_with_message_and_write_nothing(tmp_path, capsys, argv, fragment):
     output = tmp_path / "out.nc"
     assert main(argv + ["-o", str(output)]) == EXIT_CONFIG

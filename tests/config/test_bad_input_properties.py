@@ -29,6 +29,10 @@ from thesis_repro.config.case import validate_case
 from thesis_repro.config.loader import DEFAULTS_DIR
 from thesis_repro.solver.window import check_window
 
+#: A bad input prints its one-line error and nothing else: a numpy RuntimeWarning on the way
+#: (an overflow in a cast, an invalid value) fails the property.
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
+
 SHORT_KEYS = ["bdamp", "dt", "t_skip", "t_start", "n_samples", "sample_every", "sample_offset", "revolutions",
               "amplitude_limit", "window", "float32", "time_drift", "integer_moments", "firing", "rpm",
               "crank_web_masses", "listing_pi"]

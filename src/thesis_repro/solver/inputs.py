@@ -106,12 +106,15 @@ def kernel_clock(case: dict) -> tuple[ClockSettings, ClockOptions]:
     switches, solver = case["switches"], case["solver"]
     f = np.dtype(np.float32 if switches["float32"] else np.float64).type
     first_step, max_steps = window_steps(case)
-    settings = ClockSettings(
-        f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
-        f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
-        f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
-        f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
-    )
+    # a speed beyond the dtype's range (1e40 rev/min in float32) casts to inf, quietly: its window
+    # records nothing, and check_window refuses it naming rpm and the admissible speeds
+    with np.errstate(over="ignore"):
+        settings = ClockSettings(
+            f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
+            f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
+            f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
+            f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
+        )
     options = ClockOptions(
         int(solver["sample_every"]), int(solver["sample_offset"]), int(first_step),
         int(solver["n_samples"]), int(max_steps), bool(switches["integer_moments"]),
