@@ -34,13 +34,18 @@ from thesis_repro.studies.design_map import GridStudy, grid_study
 _STATISTIC_NAMES = {"sum": "band sum", "max": "band max"}
 
 
-def study_page_file(config: dict) -> Path:
-    """Where the study page of a configuration's grid goes: ``{grid name}.html`` beside the
-    report (:func:`~thesis_repro.report.build.report_file`)."""
+def _required_grid(config: dict) -> DesignGrid:
+    """The configuration's design grid; ConfigError naming ``design_grid`` when it has none."""
     grid = design_grid(config)
     if grid is None:
         raise ConfigError("design_grid: the configuration has no design grid, so no study page")
-    return report_file(config).with_name(f"{grid.name}.html")
+    return grid
+
+
+def study_page_file(config: dict) -> Path:
+    """Where the study page of a configuration's grid goes: ``{grid name}.html`` beside the
+    report (:func:`~thesis_repro.report.build.report_file`)."""
+    return report_file(config).with_name(f"{_required_grid(config).name}.html")
 
 
 def _units(config: dict, grid: DesignGrid) -> dict[str, str]:
@@ -151,9 +156,7 @@ def build_study_page(config: dict, results_dir: Path | str, output: Path | str,
     ``output`` (atomically), and the study's table (CSV) and best designs (JSON) to
     ``table_output`` / ``best_output`` when given. ConfigError if the configuration has no grid
     or the results have no computed tables."""
-    grid = design_grid(config)
-    if grid is None:
-        raise ConfigError("design_grid: the configuration has no design grid, so no study page")
+    grid = _required_grid(config)
     results_dir, output = Path(results_dir), Path(output)
     results = ResultSet(config, results_dir, build_plan(config))
     study = grid_study(results, grid)

@@ -1,0 +1,18 @@
+"""The study page's refusals (the page itself: tests/workflow/test_roller_map.py)."""
+
+from __future__ import annotations
+
+import pytest
+
+from thesis_repro.config.design_grid import design_grid
+from thesis_repro.errors import ConfigError
+from thesis_repro.report.study_page import build_study_page, study_page_file
+
+
+def test_a_configuration_without_grid_has_no_study_page(tmp_path, project_config):
+    assert design_grid(project_config) is None
+    for make_page in (lambda: study_page_file(project_config),
+                      lambda: build_study_page(project_config, tmp_path, tmp_path / "page.html")):
+        with pytest.raises(ConfigError, match="^design_grid: the configuration has no design grid"):
+            make_page()
+    assert list(tmp_path.iterdir()) == []
