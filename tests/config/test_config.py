@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from thesis_repro.config.case import apply_overrides, case_config, config_hash
+from thesis_repro.config.case import apply_overrides, case_config, check_design, config_hash
 from thesis_repro.config.loader import DEFAULT_CONFIG, load_config, load_workflow_config, merge_config, read_yaml
 from thesis_repro.errors import ConfigError
 
@@ -135,6 +135,26 @@ def test_bad_overrides(project_config, assignment, fragments):
 def test_bad_case(project_config, design, rpm, fidelity, fragment):
     with pytest.raises(ConfigError, match=fragment):
         case_config(project_config, design, rpm, fidelity)
+
+
+def test_an_undefined_design_is_one_error_wherever_it_is_named(project_config):
+    """The case builder and the frequency-domain analyses refuse an undefined design with the
+    same message (:func:`check_design`), naming the field and the allowed designs."""
+    from thesis_repro.frequency.campbell import campbell
+    from thesis_repro.frequency.steady_state import sweep
+    from thesis_repro.frequency.tuning import tune
+
+    expected = f"design: 'ideal_7' is not defined; allowed: {', '.join(sorted(project_config['design_table']))}"
+    calls = [lambda: check_design(project_config, "ideal_7"),
+             lambda: case_config(project_config, "ideal_7", 3000, "corrected"),
+             lambda: campbell(project_config, "ideal_7", [3000.0, 4000.0]),
+             lambda: sweep(project_config, "ideal_7", [3000.0]),
+             lambda: tune(project_config, "ideal_7", {"bdamp": (1.0, 10.0)})]
+    for call in calls:
+        with pytest.raises(ConfigError) as info:
+            call()
+        assert str(info.value) == expected
+    check_design(project_config, "ideal_10")  # negative control: a defined design passes
 
 
 def test_command_line_config_values_are_typed_as_the_schema_says():

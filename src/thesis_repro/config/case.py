@@ -16,8 +16,15 @@ import math
 
 import yaml
 
-from thesis_repro.config.loader import _check_fidelity, _check_model_points, validate_against_schema, validate_design
+from thesis_repro.config.loader import check_fidelity, check_model_points, validate_against_schema, validate_design
 from thesis_repro.errors import ConfigError
+
+
+def check_design(config: dict, design: str) -> None:
+    """Raise :class:`ConfigError` (a ``ValueError``) naming the field ``design`` and the allowed
+    designs if ``design`` is not an entry of the loaded configuration's design table."""
+    if design not in config["design_table"]:
+        raise ConfigError(f"design: {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
 
 
 def case_config(config: dict, design: str, rpm: float, fidelity: str) -> dict:
@@ -26,8 +33,7 @@ def case_config(config: dict, design: str, rpm: float, fidelity: str) -> dict:
     Keys: ``design`` (name), ``rpm`` [rev/min], ``fidelity`` (name), ``absorber`` (the
     design entry), ``switches``, ``solver``, ``model``.
     """
-    if design not in config["design_table"]:
-        raise ConfigError(f"design {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
+    check_design(config, design)
     if fidelity not in config["fidelity_table"]:
         raise ConfigError(f"fidelity {fidelity!r} is not defined; allowed: "
                           f"{', '.join(sorted(config['fidelity_table']))}")
@@ -111,10 +117,10 @@ def validate_case(case: dict) -> None:
     if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not rpm > 0 or not math.isfinite(rpm):
         raise ConfigError(f"case: field 'rpm': {rpm!r} must be a positive number of rev/min")
     validate_against_schema(case["model"], "model", "case model")
-    _check_model_points(case["model"], "case model")
+    check_model_points(case["model"], "case model")
     validate_against_schema({case["fidelity"]: {"switches": case["switches"], "solver": case["solver"]}},
                             "fidelities", "case")
-    _check_fidelity(case["fidelity"], {"switches": case["switches"], "solver": case["solver"]},
+    check_fidelity(case["fidelity"], {"switches": case["switches"], "solver": case["solver"]},
                     case["model"], "case")
     validate_design(case["design"], case["absorber"], "case")
 

@@ -268,7 +268,7 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
     model_file, fidelities_file = sources["model"][-1], sources["fidelities"][-1]
     model = read_yaml(model_file)
     validate_against_schema(model, "model", str(model_file))
-    _check_model_points(model, str(model_file))
+    check_model_points(model, str(model_file))
     fidelities = with_absorber_switch_defaults(read_yaml(fidelities_file))
     validate_against_schema(fidelities, "fidelities", str(fidelities_file))
     designs = _read_designs(sources["designs"])
@@ -279,7 +279,7 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
         designs = {**designs, **grid}
         config = {**config, "designs": [*config["designs"], *(n for n in grid if n not in config["designs"])]}
     for name, fidelity in fidelities.items():
-        _check_fidelity(name, fidelity, model, str(fidelities_file))
+        check_fidelity(name, fidelity, model, str(fidelities_file))
     for name in config["designs"]:
         if name not in designs:
             raise ConfigError(f"{source}: designs: {name!r} is not defined in "
@@ -341,7 +341,7 @@ def check_finite(document: object, source: str, path: tuple = ()) -> None:
         raise ConfigError(f"{source}: {_field_path(path)}: {document!r} is too large; allowed: at most {INT64_MAX}")
 
 
-def _check_model_points(model: dict, source: str) -> None:
+def check_model_points(model: dict, source: str) -> None:
     """Every number of the model must be finite and every mass point named in it exist (1 … shaft.n_points)."""
     check_finite(model, source)
     n = model["shaft"]["n_points"]
@@ -352,8 +352,9 @@ def _check_model_points(model: dict, source: str) -> None:
                                   f"(shaft.n_points)")
 
 
-def _check_fidelity(name: str, fidelity: dict, model: dict, source: str) -> None:
-    """Cross-field checks that a schema cannot express."""
+def check_fidelity(name: str, fidelity: dict, model: dict, source: str) -> None:
+    """The cross-field checks of fidelity ``name`` that its schema cannot express: finite solver
+    settings, ``sample_offset`` below ``sample_every`` (steps), a firing scheme the ``model`` defines."""
     solver = fidelity["solver"]
     where = f"{source}: {name}.solver"
     check_finite(solver, source, (name, "solver"))
@@ -364,15 +365,3 @@ def _check_fidelity(name: str, fidelity: dict, model: dict, source: str) -> None
     if scheme not in model["excitation"]["firing"]:
         raise ConfigError(f"{source}: {name}.switches.firing: {scheme!r}; allowed: "
                           f"{', '.join(sorted(model['excitation']['firing']))}")
-
-
-
-
-
-
-
-
-
-
-
-

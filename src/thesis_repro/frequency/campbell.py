@@ -19,7 +19,7 @@ import numpy as np
 import scipy.optimize
 import xarray as xr
 
-from thesis_repro.config.case import case_config
+from thesis_repro.config.case import case_config, check_design
 from thesis_repro.frequency.linear import linear_model
 from thesis_repro.frequency.modal import modes
 
@@ -80,8 +80,7 @@ def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> 
     grid = _speed_grid(rpms)
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise ValueError(f"n_modes: must be a positive integer, got {n_modes!r}")
-    if design not in config["design_table"]:
-        raise ValueError(f"design: {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
+    check_design(config, design)
     orders = engine_orders(550.0, grid[-1]) if orders is None else np.asarray(orders, dtype=np.float64)
     if orders.ndim != 1 or orders.size == 0 or not np.all(orders > 0):
         raise ValueError(f"orders: need a 1-D list of positive engine orders, got {orders!r}")

@@ -31,7 +31,7 @@ import xarray as xr
 from numba import njit
 from scipy.signal import CZT
 
-from thesis_repro.config.case import case_config
+from thesis_repro.config.case import case_config, check_design
 from thesis_repro.frequency.force_series import MAX_HARMONICS, force_series
 from thesis_repro.frequency.linear import LinearModel, linear_model
 from thesis_repro.frequency.modal import eigensystem
@@ -338,8 +338,7 @@ def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_h
     statistics of the corrected window — and ``order_amplitude`` (rpm, order, point) [in] for
     the half orders 0.5 … ``max_order`` (a waterfall / order-tracking plot).
     """
-    if design not in config["design_table"]:
-        raise ValueError(f"design: {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
+    check_design(config, design)
     grid = np.asarray(rpms, dtype=np.float64)
     if grid.ndim != 1 or grid.size == 0 or not np.all(grid > 0):
         raise ValueError(f"rpms: need a 1-D array of positive speeds [rev/min], got {rpms!r}")

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from thesis_repro.config.case import case_config
+from thesis_repro.config.case import case_config, check_design
 from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
 from thesis_repro.frequency.steady_state import DEFAULT_MAX_FREQUENCY_HZ, steady_state, sweep
@@ -83,8 +83,7 @@ def band_energy(config: dict, design: str, rpms, parameters: dict | None = None,
 
 
 def _check_bounds(config: dict, design: str, bounds: dict) -> dict:
-    if design not in config["design_table"]:
-        raise ValueError(f"design: {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
+    check_design(config, design)
     parameters = absorber_type(config["design_table"][design]["type"]).PARAMETERS
     if not bounds:
         raise ValueError("bounds: name at least one parameter to tune, e.g. {'ODF': (4.0, 8.0)}")
