@@ -7,7 +7,7 @@ the displacement of mass points 10 and 19 in the "problem band" 150-550 Hz:
 * ``max`` -- the largest FFT amplitude of the band bins.
 
 The convention that reproduces the published tables to all printed digits (see
-``shared/thesis/REPRODUCTION-NOTES.md``, "The FFT convention of PSPlot") is:
+``docs/reproduction-notes.md#the-fft-convention-of-psplot``) is:
 
 * exactly 4096 consecutive output samples; the sample rate is *taken* as 5000 Hz (one sample
   every 200 RK4 steps of 1 us); the printed (drifting) time column is not used;

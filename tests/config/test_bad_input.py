@@ -4,7 +4,7 @@ Each case below breaks one thing (a file of a copied ``config/``, a command-line
 or a ``--set`` override) and runs ``thesis-repro simulate`` on it with a tracking store
 configured. Every one must: exit non-zero without a traceback; name the file (or the
 command-line argument), the entry and the field; never call the simulator; and leave no
-output file and no tracking store. tests/test_config.py checks the messages of the
+output file and no tracking store. tests/config/test_config.py checks the messages of the
 loader itself; this suite checks the whole path a user takes, and adds the classes the
 loader does not see (spectral settings, --set of the CLI, published tables, the workflow).
 """

@@ -2,7 +2,7 @@
 skipped test that is not in :data:`ALLOWED_CI_SKIPS` fails the run.
 
 The hooks are re-exported by ``tests/conftest.py``; a skip is matched by the test's node id
-without its parameters (``tests/x.py::test_y``).
+without its parameters (``tests/config/test_config.py::test_bad_case``).
 """
 
 from __future__ import annotations

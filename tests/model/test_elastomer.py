@@ -1,8 +1,8 @@
 """The elastomer damper: the printed listing diverges, the corrected model is stable.
 
-REPRODUCTION-NOTES: the printed program diverges to Inf/NaN within ~35 steps (the disk–ring
-beam element is far too stiff for dt = 1 µs). Each of its departures from the text is a
-switch; these tests pin down which of them make the run diverge.
+docs/reproduction-notes.md#the-elastomer-program-diverges: the printed program diverges to
+Inf/NaN within ~35 steps (the disk–ring beam element is far too stiff for dt = 1 µs). Each of
+its departures from the text is a switch; these tests pin down which of them make the run diverge.
 """
 
 from __future__ import annotations

@@ -46,8 +46,8 @@ DESIGNS_BY_TABLE = {
 
 EXPECTED_ROWS = {2: 58, 3: 160, 4: 160, 5: 120, 6: 60, 7: 120, 8: 160, 9: 160, 10: 66, 11: 200}
 
-#: Suspected typing errors of the thesis (REPRODUCTION-NOTES): (design, rpm, point, statistic)
-#: -> (printed value, value of the audit reproduction).
+#: Suspected typing errors of the thesis (docs/reproduction-notes.md#typing-errors-and-misprinted-headings):
+#: (design, rpm, point, statistic) -> (printed value, value of the audit reproduction).
 SUSPECTED_TYPOS = {
     ("ideal_100", 4000, 10, "max"): ("0.144159", "0.145159"),
     ("flywheel_1", 3500, 10, "max"): ("0.137430", "0.139744"),

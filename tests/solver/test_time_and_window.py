@@ -66,7 +66,8 @@ def test_window_that_cannot_fit_is_an_error(make_case):
 
 
 def test_thesis_window_incomplete_before_t9_is_reported(make_case):
-    """Free End at 6000 RPM with T_skip = 0.9 s does not fit before T9 (REPRODUCTION-NOTES)."""
+    """Free End at 6000 RPM with T_skip = 0.9 s does not fit before T9
+    (docs/reproduction-notes.md#which-run-produced-which-table)."""
     case = make_case("free_end", 6000, "thesis")
     case["solver"]["t_skip"] = 0.9
     result = simulate(case)

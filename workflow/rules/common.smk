@@ -1,4 +1,4 @@
-# Configuration: loaded and validated (workflow/schemas/) before any job is scheduled.
+# Configuration: loaded and validated (src/thesis_repro/config/schemas/) before any job is scheduled.
 import functools
 import hashlib
 import os

@@ -1,5 +1,5 @@
 # Absorber designs. A design is an entry here: a `type` (one module under
-# src/thesis_repro/absorbers/) and that type's parameters, with units.
+# src/thesis_repro/model/absorbers/) and that type's parameters, with units.
 free_end:
   type: theoretical_damper
   title: Free End

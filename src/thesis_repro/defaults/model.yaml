@@ -1,7 +1,7 @@
 # The 19-point lumped-mass crankshaft of the thesis (Chapter Two, Table 2, and the
 # "Free End Crankshaft Bending Response Code" of Appendix A), as data.
 # Units: inch (in), pound-force (lbf), second (s); mass in lbf*s^2/in.
-# Every field's unit is also declared in workflow/schemas/config.schema.yaml.
+# Every field's unit is also declared in src/thesis_repro/config/schemas/model.schema.yaml.
 
 shaft:
   n_points: 19                 # Pts, mass points (1 = pulley end, 19 = rear end)

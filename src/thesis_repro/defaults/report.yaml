@@ -3,7 +3,7 @@
 # thesis, and reference values quoted by the thesis text. Validated by
 # thesis_repro.report.settings before any job runs. Units: rev/min, Hz, in.
 
-# Ablation of the thesis quirks (REPRODUCTION-NOTES): each switch is turned to the value
+# Ablation of the thesis quirks (docs/reproduction-notes.md): each switch is turned to the value
 # below alone, in the as-run configuration of the named published blocks
 # (config/published/runs.yaml), and the table error is computed with thesis_repro.diff.
 # Kept small on purpose: the blocks and speeds below, not every table at every speed

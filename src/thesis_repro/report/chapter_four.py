@@ -289,7 +289,8 @@ def chapter_four(diff: Diff, results: ResultSet, reference: dict) -> Section:
     builder = ChapterFour(diff, results, reference)
     return Section("chapter-four", "Chapter Four: results", [
         text("Every numeric table shows, per printed cell, the published value, ours <em>as run</em> (the run "
-             "that reproduces the table, REPRODUCTION-NOTES) and <em>as printed</em> (the Appendix A listing's own "
+             "that reproduces the table, docs/reproduction-notes.md) and <em>as printed</em> (the Appendix A "
+             "listing's own "
              "configuration), each with its relative error; green within the tolerance, red outside, amber outline "
              "= flagged cell, grey = not computed (footnotes give the reason)."),
     ], [builder.free_end_section(), *(builder.table_section(t) for t in range(3, 12))])

@@ -1,4 +1,4 @@
-"""The findings section: each finding of the reproduction audit (REPRODUCTION-NOTES) with
+"""The findings section: each finding of the reproduction audit (docs/reproduction-notes.md) with
 our own evidence — the quirk ablation, the per-table run windows, the flagged cells, the
 elastomer divergence, the window artefacts and the rest, every number computed here or by
 the workflow.
@@ -300,14 +300,14 @@ class Findings:
                      f"{found[0]:.3f}", found[1])]
 
     def section(self) -> Section:
-        """The findings, in the order of REPRODUCTION-NOTES."""
+        """The findings of docs/reproduction-notes.md, each with its evidence."""
         def finding(anchor, title, statement, blocks):
             return Section(f"finding-{anchor}", title, [text("<strong>Audit finding.</strong> " + statement), *blocks])
 
         ablation = self.ablation()
         return Section("section-findings", "Findings of the reproduction audit, with our evidence", [
-            text("Each finding of the reproduction audit (REPRODUCTION-NOTES.md) with the evidence computed by this "
-                 "project. The quirk ablation below turns one listing quirk off at a time.")], [
+            text("Each finding of the reproduction audit (docs/reproduction-notes.md) with the evidence computed "
+                 "by this project. The quirk ablation below turns one listing quirk off at a time.")], [
             finding("ablation", "The listing quirks, one at a time", "The listings ran with implicit INTEGER "
                     "moments, static zero-initialised locals, the 90° firing, a displacement damper term, the "
                     "code's crank-web masses, the flywheel's INTEGER thickness and the roller listing's properties, "

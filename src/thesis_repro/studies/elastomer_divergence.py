@@ -1,4 +1,5 @@
-"""Evidence of the elastomer listing's divergence (REPRODUCTION-NOTES, Table 5).
+"""Evidence of the elastomer listing's divergence (docs/reproduction-notes.md#the-elastomer-program-diverges,
+Table 5).
 
 Two computations per elastomer design:
 

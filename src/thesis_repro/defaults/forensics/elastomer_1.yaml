@@ -2,7 +2,7 @@
 # headed "Free End" holds its peaks). Read by thesis_repro.studies.forensics.
 #
 # The printed elastomer listing ("Elastomer Damper added ... Code", Appendix A) diverges to
-# Inf/NaN within a few steps at every speed (REPRODUCTION-NOTES: the disk-ring beam element is
+# Inf/NaN within a few steps at every speed (docs/reproduction-notes.md#the-elastomer-program-diverges: the disk-ring beam element is
 # far too stiff for dt = 1 us), yet the thesis prints finite, plausible numbers: the program that
 # produced them was not the printed one. The candidates are combinations of the listing's
 # quirks that the audit found (each a switch of the elastomer type, model/absorbers/elastomer.py,

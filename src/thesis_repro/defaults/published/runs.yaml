@@ -4,8 +4,7 @@
 # run, and for every run two configurations:
 #
 #   as_run      the run that reproduces the printed numbers, as established by the
-#               reproduction audit (/work/shared/thesis/REPRODUCTION-NOTES.md, "Which run
-#               produced which table");
+#               reproduction audit (docs/reproduction-notes.md#which-run-produced-which-table);
 #   as_printed  the configuration of the Appendix A listing exactly as printed.
 #
 # Every entry below comes from the audit notes and the listings, never from the published
@@ -21,7 +20,7 @@
 #   note:    free text
 # A spec whose effective configuration equals a plain workflow run
 # (results/runs/{fidelity}/{design}/{rpm}.nc) uses that file; any other is simulated by
-# workflow/rules/variants.smk to results/runs/{fidelity}/{design}/{variant}/{rpm}.nc.
+# workflow/rules/simulate.smk to results/runs/{fidelity}/{design}/{variant}/{rpm}.nc.
 # Runs of absorber types that do not exist yet name them in `requires`; their cells are
 # reported as pending until the designs are defined in config/designs.yaml.
 # Validated by thesis_repro.runs (thesis-repro diff and every Snakemake run).
@@ -36,7 +35,7 @@ runs:
       set: [t_skip=0.9]
       rpm:
         5500: {set: [t_skip=0.8]}
-        6000: {unreproducible: "no window reproduces it: the T_skip = 0.9 s window of 4096 samples does not fit before T9 (REPRODUCTION-NOTES, Free End)"}
+        6000: {unreproducible: "no window reproduces it: the T_skip = 0.9 s window of 4096 samples does not fit before T9 (docs/reproduction-notes.md#which-run-produced-which-table)"}
       note: bdamp = 0, T_skip = 0.9 s (0.8 s at 5500 RPM)
     as_printed:
       design: free_end
@@ -110,7 +109,7 @@ runs:
     requires: elastomer
     as_run:
       unreproducible: >-
-        the printed elastomer program diverges to Inf/NaN within ~35 steps (REPRODUCTION-NOTES), and
+        the printed elastomer program diverges to Inf/NaN within ~35 steps (docs/reproduction-notes.md#the-elastomer-program-diverges), and
         the forensic search (config/forensics/elastomer_1.yaml: 66 candidates, 660 cases; 62 of them
         diverge) found no candidate within tolerance; the best ranked has 74 of 78 cells outside
         (582 % off at most), the smallest largest error is 546 % (results/forensics/elastomer_1.csv)
@@ -118,13 +117,13 @@ runs:
       unreproducible: >-
         the printed elastomer program diverges to Inf/NaN within ~35 steps: the disk-ring
         beam element is far too stiff for dt = 1 us (omega*dt ~ 4.5 > 2.83, the RK4 limit)
-        (REPRODUCTION-NOTES)
+        (docs/reproduction-notes.md#the-elastomer-program-diverges)
   elastomer_2:
     title: Elastomer Design 2
     requires: elastomer
     as_run:
       unreproducible: >-
-        the printed elastomer program diverges to Inf/NaN within ~35 steps (REPRODUCTION-NOTES), and
+        the printed elastomer program diverges to Inf/NaN within ~35 steps (docs/reproduction-notes.md#the-elastomer-program-diverges), and
         the forensic search (config/forensics/elastomer_2.yaml: 132 candidates, 1320 cases; 124 of
         them diverge) found no candidate within tolerance; the best ranked has 76 of 80 cells outside
         (929 % off at most), the smallest largest error is 30.7 % (the text's DL = 0.15 in, every cell
@@ -165,7 +164,7 @@ runs:
       design: roller_7
       set: [t_skip=0.8]
       rpm: &window_late_6000
-        6000: {unreproducible: "the T_skip >= 0.8 s window of 4096 samples does not fit before T9 at 6000 RPM (as for the Free End, REPRODUCTION-NOTES)"}
+        6000: {unreproducible: "the T_skip >= 0.8 s window of 4096 samples does not fit before T9 at 6000 RPM (as for the Free End, docs/reproduction-notes.md#which-run-produced-which-table)"}
       note: T_skip = 0.8 s
     as_printed: {<<: *roller_no_skip, design: roller_7}
   roller_8:
@@ -185,7 +184,7 @@ runs:
       set: [t_skip=0.9]
       rpm:
         5500: {set: [t_skip=0.8]}
-        6000: {unreproducible: "the T_skip >= 0.8 s window of 4096 samples does not fit before T9 at 6000 RPM (as for the Free End, REPRODUCTION-NOTES)"}
+        6000: {unreproducible: "the T_skip >= 0.8 s window of 4096 samples does not fit before T9 at 6000 RPM (as for the Free End, docs/reproduction-notes.md#which-run-produced-which-table)"}
       note: T_skip = 0.9 s (0.8 s at 5500 RPM)
     as_printed: {<<: *roller_no_skip, design: roller_9}
 
@@ -204,7 +203,7 @@ tables:
     increase_over: free_end
     note: >-
       the tenth-point column headed "Elastomer Design 1" holds the free-end peaks, so the one
-      headed "Free End" holds Elastomer Design 1's (REPRODUCTION-NOTES, Other observations)
+      headed "Free End" holds Elastomer Design 1's (docs/reproduction-notes.md#typing-errors-and-misprinted-headings)
   7: {blocks: {free_end: free_end, roller_1: roller_1, roller_2: roller_2}}
   8: {blocks: {free_end: free_end, roller_4: roller_4, roller_5: roller_5, roller_6: roller_6}}
   9: {blocks: {free_end: free_end, roller_7: roller_7, roller_8: roller_8, roller_9: roller_9}}

@@ -9,8 +9,9 @@ a tilt being ε = (r/h)(sin θ₁ − sin θ₂) (disk angle θ₁, ring angle �
 **The listing** (thesis fidelity) makes the ring a 20th chain point, joined to the disk by a
 *beam element* with the disk's section (``L(19) = DL``, ``EI(19)`` of a 10 in steel disk),
 and adds the elastomer torque ``0.25*Darea*arm*(Gp*strain + mu*arm/thick*(Y(78)-Y(80)))``.
-That element is far too stiff for dt = 1 µs (ω·dt ≈ 4.5 > 2.83, REPRODUCTION-NOTES): the
-printed program diverges to Inf/NaN within ~35 steps, so Table 5 cannot come from it. Its
+That element is far too stiff for dt = 1 µs (ω·dt ≈ 4.5 > 2.83,
+docs/reproduction-notes.md#the-elastomer-program-diverges): the printed program diverges to
+Inf/NaN within ~35 steps, so Table 5 cannot come from it. Its
 other departures from the text, each a switch (docs/fidelity-switches.md):
 
 * ``elastomer_joint``: ``listing_beam`` — the beam element above, and the ring's equations as

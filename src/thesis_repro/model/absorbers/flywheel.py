@@ -20,8 +20,9 @@ Quirk (switch ``flywheel_integer_dimensions``): ``IDF`` and ``Lf`` are never dec
 Fortran's implicit typing makes them INTEGER (names starting I–N). The assignment
 ``Lf = 1.25`` stores 1, and ``(IDF/2)`` is an integer division. With the switch on (thesis
 fidelity) both are truncated toward zero as the listing does: the text's 7.50 × 1.25 in
-flywheel (Design 2) is run as 7.50 × 1 in, the same thickness as Design 1 (REPRODUCTION-NOTES:
-this is what reproduces Table 4). Off (corrected), the dimensions are used as given.
+flywheel (Design 2) is run as 7.50 × 1 in, the same thickness as Design 1
+(docs/reproduction-notes.md#implicit-integer-variables: this is what reproduces Table 4). Off
+(corrected), the dimensions are used as given.
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ another file. Three tables:
   the invocation that ran it.
 * ``metrics``: the band statistics of a run (``sum_10``, ``max_10``, ``sum_19``, ``max_19``,
   FFT amplitude in inch), computed at simulation time by
-  :func:`thesis_repro.spectral.case_statistics` when the output window is complete, with
+  :func:`thesis_repro.spectral.window_statistics` when the output window is complete, with
   the analysis settings they were computed with.
 
 Concurrent writers (``snakemake -j2``, several processes) are safe: WAL journal, a busy

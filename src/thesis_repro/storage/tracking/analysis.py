@@ -98,7 +98,7 @@ def check_workflow(settings: dict) -> None:
 def case_metrics(case: dict, result, dataset) -> tuple[dict[str, float], dict | None]:
     """Band statistics of a simulated case and their settings, or ``({}, None)``.
 
-    Computed (:func:`thesis_repro.spectral.case_statistics`, FFT amplitude in inch) when
+    Computed (:func:`thesis_repro.spectral.window_statistics`, FFT amplitude in inch) when
     the output window is complete: status ``ok`` and ``solver.n_samples`` samples (4096 in
     the thesis) with a valid FFT length and band.
     """
