@@ -21,7 +21,7 @@ linearised about θ = 0 (steady rotation, sin θ ≈ θ). So
 
 and :func:`from_kernel_inputs` builds K, C, B and f from exactly the arrays the kernel
 receives (:func:`thesis_repro.solver.inputs.kernel_inputs`): the chain matrix, the DOF
-inertias, the coupling table. ``tests/test_linear.py`` checks that one RK4 step of the
+inertias, the coupling table. ``tests/frequency/test_linear.py`` checks that one RK4 step of the
 kernel equals the RK4 step of M⁻¹(−K q − C u) to round-off, for every design.
 """
 

@@ -9,7 +9,7 @@ vector B (c_k e^{ikφ_p/2})_p, and the periodic solution of the linear model
     q(t) = Re Q_0 + 2 Re Σ_{k≥1} Q_k e^{i ω_k t},   (−ω_k² M + i ω_k C + K) Q_k = B F_k (+ f_const, k = 0).
 
 Each harmonic is solved by modal superposition of the state-space form, Q_k = V_q (iω_k − Λ)⁻¹
-V⁻¹ [0; M⁻¹ B F_k] (exactly the linear solve above; ``tests/test_steady_state.py`` checks
+V⁻¹ [0; M⁻¹ B F_k] (exactly the linear solve above; ``tests/frequency/test_steady_state.py`` checks
 both agree), then q is synthesised at the sample times of the corrected output window (the
 last 4096 samples before 150 revolutions, every 200 µs) and reduced to the thesis's band
 statistics with :func:`thesis_repro.spectral.band_statistics` — the same function that
