@@ -92,3 +92,54 @@ def test_every_command_with_results(small):
     report = thesis_repro("report", *config, "-o", "again.html", cwd=cwd)
     assert_clean(report, 0)
     assert (cwd / "again.html").read_text().startswith("<!DOCTYPE html>")
+
+
+def piped_into_closed_reader(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    """Run a command whose standard output is a pipe the reader has already closed (as after
+    ``| head`` has read its lines), so that its first write to stdout fails with EPIPE."""
+    process = subprocess.Popen([*COMMAND, *args], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process.stdout.close()  # before the interpreter has even started: every write to stdout is refused
+    stderr = process.communicate(timeout=300)[1]
+    return subprocess.CompletedProcess(process.args, process.returncode, "", stderr)
+
+
+def test_every_command_piped_into_a_reader_that_went_away_ends_quietly(small):
+    """``thesis-repro runs | head``: each command that prints ends with exit status 141 (as a
+    program killed by SIGPIPE) and no traceback nor 'Exception ignored' on stderr."""
+    cwd = small.root
+    config = ("--config", str(small.config_file))
+    commands = [("--help",), ("runs", "--help"), ("designs", *config), ("runs", *config),
+                ("runs", "compare", "1", "2", *config), ("runs", "invocations", *config),
+                ("runs", "integrations", *config), ("diff", *config),
+                ("stats", "results/runs/thesis/free_end/4000.nc"),
+                ("compare", "ideal_100", *config),
+                ("simulate", "free_end", "--rpm", "6000", "--set", "n_samples=64", "-o", "piped.nc"),
+                ("report", *config, "-o", "piped.html")]
+    prints_nothing = {("simulate", "free_end")}  # -o FILE: its progress line goes to stderr
+    for args in commands:
+        done = piped_into_closed_reader(*args, cwd=cwd)
+        assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr, (args, done.stderr)
+        # argparse drops a help text it cannot write and exits 0
+        expected = 0 if "--help" in args or tuple(args[:2]) in prints_nothing else 141
+        assert done.returncode == expected, (args, done.returncode, done.stderr)
+    assert_clean(thesis_repro("designs", *config, cwd=cwd), 0)  # control: a reader that stays, status 0
+
+
+def test_compare_takes_a_design_the_results_hold_from_its_case_files(small):
+    """After ``snakemake --configfile mine.yaml``, ``compare`` with a configuration that does not
+    run the design (here: one that runs only the free end) compares the design the results
+    hold, with the design entry of its case files, and says so in one line; a design the results
+    do not hold is still refused in one line."""
+    cwd = small.root
+    partial = cwd / "only_free_end.yaml"
+    partial.write_text(f"designs: [free_end]\nspeeds_rpm: [4000, 4500]\nresults_dir: {small.results}\n")
+    done = thesis_repro("compare", "ideal_100", "--config", str(partial), cwd=cwd)
+    assert_clean(done, 0)
+    assert done.stderr.strip().splitlines() == [
+        "note: ideal_100 is not among the configuration's designs; its design entry is taken from its case files "
+        "(runs/corrected/ideal_100/4000.nc)"]
+    assert "ideal_100: Ideal Damper = 100" in done.stdout and "than free_end (" in done.stdout
+    assert "missing" not in done.stdout and "stale" not in done.stdout  # the entry reproduces the files' hashes
+    refused = thesis_repro("compare", "ideal_10", "--config", str(partial), cwd=cwd)
+    assert_clean(refused, 2)
+    assert "DESIGN: 'ideal_10' is not run by the workflow" in refused.stderr

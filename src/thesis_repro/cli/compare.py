@@ -4,33 +4,51 @@ and by how much (computations in :mod:`thesis_repro.reproduction.comparison`).""
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from thesis_repro.config.loader import load_config
-from thesis_repro.reproduction.comparison import DEFAULT_BASELINE, SOURCES, SWEEP_FIDELITY, compare_runs, compare_sweeps
+from thesis_repro.reproduction.comparison import (
+    DEFAULT_BASELINE,
+    SOURCES,
+    SWEEP_FIDELITY,
+    compare_runs,
+    compare_sweeps,
+    with_held_designs,
+)
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan import build_plan
 from thesis_repro.spectral import THESIS_POINTS
 
 
 def command_compare(args: argparse.Namespace) -> int:
-    """Print every design's band statistics against the baseline's, per speed and point."""
+    """Print every design's band statistics against the baseline's, per speed and point; a design
+    the configuration does not run but the results hold is compared with the design entry of its
+    case files (one note on stderr says so)."""
     config = load_config(args.config)
     results_dir = args.results or Path(config.get("results_dir", "results"))
     points = (args.point,) if args.point else THESIS_POINTS
     speed_range = tuple(args.range) if args.range else None
+    held_fidelity = SWEEP_FIDELITY if args.source == "sweep" else (args.fidelity or _default_fidelity(config))
+    config, notes = with_held_designs(config, results_dir, held_fidelity, [*args.designs, args.baseline])
+    for note in notes:
+        print(note, file=sys.stderr)
     if args.source == "sweep":
         comparison = compare_sweeps(config, results_dir, args.designs, args.baseline, points, speed_range)
         if args.fidelity not in (None, SWEEP_FIDELITY):
             print(f"note: --source sweep is the {SWEEP_FIDELITY} fidelity's steady state; --fidelity {args.fidelity} "
                   f"ignored")
     else:
-        fidelity = args.fidelity or ("corrected" if "corrected" in config["fidelities"] else config["fidelities"][0])
+        fidelity = args.fidelity or _default_fidelity(config)
         results = ResultSet(config, results_dir, build_plan(config))
         comparison = compare_runs(results, args.designs, args.baseline, fidelity, points, speed_range)
     print({"table": comparison.to_table, "csv": comparison.to_csv, "json": comparison.to_json}[args.format](),
           end="")
     return 0
+
+
+def _default_fidelity(config: dict) -> str:
+    return "corrected" if "corrected" in config["fidelities"] else config["fidelities"][0]
 
 
 def add_commands(commands, add_config_argument) -> None:
@@ -42,7 +60,8 @@ def add_commands(commands, add_config_argument) -> None:
                     "better); then the speed ranges where each design is better and the change of the means. "
                     "From the workflow's plain runs (same fidelity, window and settings for every design; never "
                     "the published tables' variant runs) or from the dense frequency-domain sweep.")
-    compare.add_argument("designs", nargs="+", metavar="DESIGN", help="designs run by the workflow")
+    compare.add_argument("designs", nargs="+", metavar="DESIGN", help="designs run by the workflow (by this "
+                         "configuration, or by another whose case files the results hold)")
     compare.add_argument("--baseline", default=DEFAULT_BASELINE, help=f"the design compared with (default "
                                                                       f"{DEFAULT_BASELINE})")
     compare.add_argument("--fidelity", default=None, help="fidelity of the runs (default: corrected if the "

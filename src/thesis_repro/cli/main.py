@@ -5,13 +5,15 @@
 (:mod:`thesis_repro.cli.runs`), ``report``
 (:mod:`thesis_repro.cli.report`). A configuration problem ends with exit status 2 and one
 line naming the field; a diverged case with exit status 3; a run whose output window did not
-fill with exit status 4; never with a traceback.
+fill with exit status 4; never with a traceback. A command whose reader goes away (``thesis-repro
+runs | head``) ends quietly with exit status 141, as a program killed by SIGPIPE does in a shell.
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from pathlib import Path
 
@@ -22,6 +24,8 @@ from thesis_repro.jobs import package_logging
 EXIT_CONFIG = 2
 EXIT_DIVERGED = 3
 EXIT_INCOMPLETE = 4
+#: 128 + SIGPIPE: the shell's status of a command whose output pipe closed before it finished.
+EXIT_BROKEN_PIPE = 141
 
 
 def _add_config_argument(parser: argparse.ArgumentParser) -> None:
@@ -46,7 +50,25 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``thesis-repro`` console script and of ``python -m thesis_repro``."""
+    """Entry point of the ``thesis-repro`` console script and of ``python -m thesis_repro``.
+
+    Every command (and ``--help``) ends quietly with :data:`EXIT_BROKEN_PIPE` if its standard
+    output is a pipe whose reader has gone (``thesis-repro runs | head``).
+    """
+    try:
+        try:
+            return _run(argv)
+        finally:
+            sys.stdout.flush()  # a reader that went away shows here, not at interpreter exit
+    except BrokenPipeError:
+        # what is still buffered cannot be written: point stdout at /dev/null so that the
+        # interpreter's own flush at exit does not report the broken pipe again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+
+
+def _run(argv: list[str] | None) -> int:
+    """Parse ``argv`` and run the command; a known error becomes one line and its exit status."""
     args = build_parser().parse_args(argv)
     try:
         with package_logging(sys.stderr, args.log_level):  # progress lines of the library: the terminal

@@ -296,6 +296,40 @@ def check_request(config: dict, designs, baseline: str, fidelity: str, points, s
         raise ConfigError(f"--range: low {speed_range[0]:g} must not be above high {speed_range[1]:g} rev/min")
 
 
+def held_design_entry(results_dir: Path | str, fidelity: str, design: str) -> tuple[dict, Path] | None:
+    """The design entry (``type`` and parameters) ``design``'s case files of ``fidelity`` in
+    ``results_dir`` were computed with, and the case file it was read from; ``None`` if the
+    results hold no case file of it (``runs/{fidelity}/{design}/*.nc``)."""
+    for path in sorted((Path(results_dir) / "runs" / fidelity / design).glob("*.nc")):
+        with xr.open_dataset(path) as dataset:
+            text = dataset.attrs.get("config_json")
+        if text is not None:
+            case = json.loads(text)
+            if case.get("design") == design:
+                return case["absorber"], path
+    return None
+
+
+def with_held_designs(config: dict, results_dir: Path | str, fidelity: str, names) -> tuple[dict, list[str]]:
+    """``config`` with each design of ``names`` it does not run but the results hold (run by
+    another configuration, e.g. ``snakemake --configfile mine.yaml``) added, with the design
+    entry its case files carry (:func:`held_design_entry`); and one note per design added.
+    A design neither run nor held is left for :func:`check_request` to refuse."""
+    added, notes = {}, []
+    for name in dict.fromkeys(names):
+        if name in config["designs"]:
+            continue
+        held = held_design_entry(results_dir, fidelity, name)
+        if held is not None:
+            added[name] = held[0]
+            notes.append(f"note: {name} is not among the configuration's designs; its design entry is taken from "
+                         f"its case files ({display_path(held[1], results_dir)})")
+    if not added:
+        return config, notes
+    return {**config, "designs": [*config["designs"], *added],
+            "design_table": {**config["design_table"], **added}}, notes
+
+
 def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, fidelity: str = "corrected",
                  points=THESIS_POINTS, speed_range=None) -> DesignComparison:
     """Every design of ``designs`` against ``baseline`` from the workflow's plain RK4 runs of
