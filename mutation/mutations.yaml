@@ -261,43 +261,43 @@
 
 # ------------------------------------------------------------------------------------------ diff
 - id: diff-half-digit-slack-ten-times
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "good = good or abs_error <= 0.5 * printed_unit(cell, None)"
   replace: "good = good or abs_error <= 5 * printed_unit(cell, None)"
   tests: [tests/reproduction/test_diff.py, -k, half_a_printed_digit]
   why: the printed-digit slack ten times looser
 - id: diff-half-digit-slack-removed
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "good = good or abs_error <= 0.5 * printed_unit(cell, None)"
   replace: "good = good"
   tests: [tests/reproduction/test_diff.py, -k, half_a_printed_digit]
   why: no printed-digit slack
 - id: diff-tolerance-ten-times
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "good = abs_error <= tolerance * (abs(cell.value) if scale is None else scale)"
   replace: "good = abs_error <= 10 * tolerance * (abs(cell.value) if scale is None else scale)"
   tests: [tests/reproduction/test_diff.py, -k, relative_tolerance_from_both_sides]
   why: the relative tolerance ten times looser
 - id: diff-increase-scale-of-difference
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "scale = abs(found.value) + abs(base.value)"
   replace: "scale = abs(found.value - base.value)"
   tests: [tests/reproduction/test_diff.py, -k, relative_to_the_peaks]
   why: a peak increase judged relative to itself instead of to the two peaks
 - id: diff-reduced-precision-unit
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "good = abs_error < printed_unit(cell, flag) or"
   replace: "good = abs_error < printed_unit(cell, None) or"
   tests: [tests/reproduction/test_diff.py, -k, reduced_precision_cell_from_both_sides]
   why: a reduced-precision cell held to digits the thesis did not print
 - id: diff-published-zero-rule
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "if flag == \"reduced_precision\" or cell.value == 0:"
   replace: "if flag == \"reduced_precision\":"
   tests: [tests/reproduction/test_diff.py, -k, published_zero_from_both_sides]
   why: a published 0 no longer compared to its last printed digit
 - id: diff-typo-not-exempt
-  file: reproduction/diff.py
+  file: reproduction/diff/cells.py
   find: "EXEMPT_FLAGS = (\"typo\", \"inconsistent\")"
   replace: "EXEMPT_FLAGS = (\"inconsistent\",)"
   tests: [tests/reproduction/test_diff.py, -k, typo_is_judged]

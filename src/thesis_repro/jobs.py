@@ -20,7 +20,8 @@ from thesis_repro.execution import run_cases
 from thesis_repro.report.build import build_report
 from thesis_repro.report.study_page import build_study_page
 from thesis_repro.reproduction.band_tables import write_tables
-from thesis_repro.reproduction.diff import compute_diff, write_diff_reports
+from thesis_repro.reproduction.diff.compute import compute_diff
+from thesis_repro.reproduction.diff.files import write_diff_reports
 from thesis_repro.scheduling import batch_named, case_batches, max_cases_per_job, workflow_cases
 from thesis_repro.storage.layout import (
     AGREEMENT_FILE,
@@ -42,8 +43,11 @@ from thesis_repro.studies.beyond_thesis import (
     tuning_dataset,
 )
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
-from thesis_repro.studies.forensics import RESULTS_FOLDER as FORENSICS_RESULTS_FOLDER
-from thesis_repro.studies.forensics import forensics_directory, load_spaces, run_forensic_cases, write_forensics
+from thesis_repro.studies.forensics.cases import run_forensic_cases
+from thesis_repro.studies.forensics.loading import load_spaces
+from thesis_repro.studies.forensics.ranking import write_forensics
+from thesis_repro.studies.forensics.space import RESULTS_FOLDER as FORENSICS_RESULTS_FOLDER
+from thesis_repro.studies.forensics.space import forensics_directory
 from thesis_repro.studies.settings import load_report_settings
 
 logger = logging.getLogger(__name__)

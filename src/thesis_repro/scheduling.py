@@ -31,7 +31,8 @@ from typing import NamedTuple
 from thesis_repro.config.case import config_hash
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
-from thesis_repro.reproduction.run_plan import RunPlan, build_plan
+from thesis_repro.reproduction.run_plan.plan import RunPlan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.solver.inputs import trajectory_key, window_steps
 from thesis_repro.storage.layout import rpm_label, run_file
 from thesis_repro.studies.ablation import ablated_switches, ablation_directory, ablation_plan

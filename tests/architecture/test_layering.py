@@ -115,3 +115,41 @@ def test_no_module_is_named_after_a_standard_library_module():
     names = {path.stem for path in PACKAGE.rglob("*.py")} | {path.name for path in PACKAGE.rglob("*") if path.is_dir()}
     shadowing = sorted(names & set(sys.stdlib_module_names) - {"__init__", "__main__"})
     assert not shadowing, f"modules or folders named after the standard library: {', '.join(shadowing)}"
+
+
+#: The packages split into single-purpose modules, each module's job, lowest first: a module
+#: imports only the modules listed before it in its package (the writers never feed the
+#: computation, the validation never resolves, the presentation never parses arguments).
+SPLIT_PACKAGES = {
+    "thesis_repro.reproduction.run_plan": ("plan", "validation", "resolution"),
+    "thesis_repro.reproduction.diff": ("cells", "compute", ("markdown", "csv_table", "json_document"), "files"),
+    "thesis_repro.studies.forensics": ("space", ("loading", "cases"), "ranking"),
+    "thesis_repro.cli.runs": ("presentation", "commands"),
+}
+
+
+def _order(package: str) -> dict[str, int]:
+    return {f"{package}.{name}": rank for rank, names in enumerate(SPLIT_PACKAGES[package])
+            for name in ((names,) if isinstance(names, str) else names)}
+
+
+def lateral_imports(package: str, graph: dict[str, set[str]]) -> list[str]:
+    """``a -> b`` for every import inside ``package`` from a module to one of the same or a later rank."""
+    order = _order(package)
+    return [f"{name} -> {target}" for name, rank in order.items() for target in sorted(graph.get(name, ()))
+            if target in order and order[target] >= rank]
+
+
+@pytest.mark.parametrize("package", sorted(SPLIT_PACKAGES))
+def test_split_packages_hold_their_declared_modules_and_import_downwards(package):
+    modules = {name for name in MODULES if name.startswith(package + ".")}
+    assert modules == set(_order(package)), f"{package}: modules differ from SPLIT_PACKAGES"
+    assert GRAPH[package] == set(), f"{package}/__init__.py imports nothing (a docstring, no re-exports)"
+    assert lateral_imports(package, GRAPH) == []
+
+
+def test_the_package_order_check_catches_an_upward_import():
+    """Negative control: a computation importing its writer is reported."""
+    package = "thesis_repro.reproduction.diff"
+    graph = {**GRAPH, f"{package}.cells": {f"{package}.markdown"}}
+    assert lateral_imports(package, graph) == [f"{package}.cells -> {package}.markdown"]

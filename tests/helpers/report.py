@@ -22,8 +22,9 @@ from thesis_repro.execution import prepare_cases, run_cases
 from thesis_repro.frequency.steady_state import sweep
 from thesis_repro.report.build import build_report
 from thesis_repro.reproduction.band_tables import write_tables
-from thesis_repro.reproduction.diff import compute_diff, write_diff_reports
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.diff.compute import compute_diff
+from thesis_repro.reproduction.diff.files import write_diff_reports
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.layout import run_file
 from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.storage.tracking import Store

@@ -12,7 +12,7 @@ import helpers.report as report_support
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.reproduction.comparison import compare_runs
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 
 
 @pytest.fixture(scope="module")

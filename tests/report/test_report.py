@@ -27,9 +27,9 @@ from thesis_repro.report.conclusions import (
 from thesis_repro.report.footer import workflow_config_hash
 from thesis_repro.report.model_tables import mass_table
 from thesis_repro.report.spectrum_features import drift_ratio, increases_at, psplot_test_signal, spectral_peaks
-from thesis_repro.reproduction.diff import percent
+from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import Case
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import amplitude_spectrum
 from thesis_repro.storage.layout import record_path
 from thesis_repro.studies.ablation import LEFT_OUT, ablation_runs_document

@@ -16,7 +16,7 @@ from thesis_repro.config.loader import load_config
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
 from thesis_repro.reproduction.comparison import change_text, compare_runs, compare_sweeps
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.layout import run_file
 from thesis_repro.storage.netcdf import write_atomic
 

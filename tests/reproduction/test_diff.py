@@ -15,9 +15,14 @@ import pytest
 from thesis_repro.cli.main import main
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
-from thesis_repro.reproduction.diff import EXIT_NOT_COMPUTED, EXIT_OUTSIDE, cell_flag, compute_diff
+from thesis_repro.reproduction.diff.cells import EXIT_NOT_COMPUTED, EXIT_OUTSIDE, cell_flag
+from thesis_repro.reproduction.diff.compute import compute_diff
+from thesis_repro.reproduction.diff.csv_table import diff_csv
+from thesis_repro.reproduction.diff.json_document import diff_json
+from thesis_repro.reproduction.diff.markdown import diff_markdown
 from thesis_repro.reproduction.published import load_published
-from thesis_repro.reproduction.run_plan import KINDS, build_plan
+from thesis_repro.reproduction.run_plan.plan import KINDS
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import frequency_resolution_hz
 
 DF = frequency_resolution_hz()
@@ -113,7 +118,7 @@ def test_a_cell_beyond_the_tolerance_fails(project_config, table3, tmp_path):
     assert [(d.cell.design, d.cell.rpm, d.cell.point, d.cell.statistic) for d in diff.failures] == \
         [("free_end", 4000, 19, "sum")]
     assert diff.failures[0].as_run.rel_error == pytest.approx(0.01)
-    assert "| free_end | 4000 | 19 | sum |" in diff.to_markdown().split("## Flagged")[0]
+    assert "| free_end | 4000 | 19 | sum |" in diff_markdown(diff).split("## Flagged")[0]
     assert diff_of(project_config, tmp_path, tables=[3], tolerance=0.02).exit_code == 0
 
 
@@ -133,7 +138,7 @@ def test_a_typo_cell_is_reported_but_never_fails(project_config, table3, tmp_pat
     cell = find(diff, 3, "ideal_100", 4000, 10, "max")
     assert cell.as_run.status == "outside" and diff.exit_code == 0
     assert cell in [d for d in diff.cells if d.flag]
-    assert "suspected typo" in diff.to_markdown().split("## Flagged cells")[1].split("## Not reproducible")[0]
+    assert "suspected typo" in diff_markdown(diff).split("## Flagged cells")[1].split("## Not reproducible")[0]
     summary = {row["block"]: row for row in diff.summary()}
     assert summary["ideal_100"]["as_run_max"] == 0.0 and summary["ideal_100"]["flagged"] == 1
 
@@ -159,7 +164,7 @@ def test_a_missing_result_is_reported_as_missing(project_config, table3, tmp_pat
     cell = find(diff, 3, "free_end", 2000, 10, "sum")
     assert cell.as_run.status == "missing" and "snakemake" in cell.as_run.reason
     assert diff.exit_code == EXIT_NOT_COMPUTED
-    assert "missing" in diff.to_markdown().split("## Not computed")[1]
+    assert "missing" in diff_markdown(diff).split("## Not computed")[1]
 
 
 def test_a_result_of_another_configuration_is_stale(project_config, table3, tmp_path):
@@ -182,7 +187,7 @@ def test_unreproducible_and_blank_cells_are_reported_with_the_reason(project_con
     assert low.as_printed.value is not None         # the listing's run exists, and is compared
     blank = find(diff, 3, "free_end", 6000, 10, "sum")
     assert blank.as_run.status == "blank"
-    section = diff.to_markdown().split("## Not reproducible (as run)")[1].split("##")[0]
+    section = diff_markdown(diff).split("## Not reproducible (as run)")[1].split("##")[0]
     assert "| 3 | ideal_10 | 1500, 2000, 2500 | unreproducible |" in section
 
 
@@ -258,11 +263,11 @@ def test_flags_come_from_the_transcription_notes():
 
 def test_formats_hold_every_cell(project_config, table3, tmp_path):
     diff = diff_of(project_config, table3.write(tmp_path), tables=[3])
-    document = json.loads(diff.to_json())
+    document = json.loads(diff_json(diff))
     assert document["exit_code"] == 0 and len(document["cells"]) == len(diff.cells) == 160
-    rows = list(csv.DictReader(io.StringIO(diff.to_csv())))
+    rows = list(csv.DictReader(io.StringIO(diff_csv(diff))))
     assert len(rows) == 160 and {"as_run_rel_error", "as_printed_rel_error", "flag"} <= set(rows[0])
-    markdown = diff.to_markdown()
+    markdown = diff_markdown(diff)
     assert "## Per table and block" in markdown and "### Table 3" in markdown
 
 

@@ -10,7 +10,8 @@ import yaml
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.published import load_published
-from thesis_repro.reproduction.run_plan import RUNS_FILE, STATISTICS_TABLES, build_plan
+from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, STATISTICS_TABLES
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.layout import run_file
 
 

@@ -15,7 +15,7 @@ from thesis_repro.errors import DivergenceError, StatisticsError
 from thesis_repro.execution import run_cases
 from thesis_repro.reproduction.band_tables import run_statistics
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.solver.simulate import simulate
 from thesis_repro.storage.layout import record_path, run_file
 from thesis_repro.storage.run_records import write_run_record

@@ -17,7 +17,7 @@ import xarray as xr
 
 from helpers import assert_git_commit
 from thesis_repro.cli.main import EXIT_CONFIG, main
-from thesis_repro.cli.runs import compare_runs, compare_text
+from thesis_repro.cli.runs.presentation import compare_runs, compare_text
 from thesis_repro.config.case import config_hash
 from thesis_repro.spectral import case_statistics
 from thesis_repro.storage import tracking

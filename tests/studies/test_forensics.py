@@ -11,17 +11,11 @@ import pytest
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.report.forensics import forensics_section
-from thesis_repro.reproduction.run_plan import build_plan
-from thesis_repro.studies.forensics import (
-    FORENSICS_DIR,
-    WINDOW_KEYS,
-    baseline_files,
-    case_jobs,
-    load_spaces,
-    read_forensics,
-    run_forensic_cases,
-    write_forensics,
-)
+from thesis_repro.reproduction.run_plan.resolution import build_plan
+from thesis_repro.studies.forensics.cases import baseline_files, case_jobs, run_forensic_cases
+from thesis_repro.studies.forensics.loading import load_spaces
+from thesis_repro.studies.forensics.ranking import read_forensics, write_forensics
+from thesis_repro.studies.forensics.space import FORENSICS_DIR, WINDOW_KEYS
 
 
 def _space(directory, text: str):

@@ -15,8 +15,8 @@ import pytest
 from thesis_repro.config.loader import load_config, read_yaml
 from thesis_repro.execution import run_cases
 from thesis_repro.reproduction.band_tables import write_tables
-from thesis_repro.reproduction.diff import compute_diff
-from thesis_repro.reproduction.run_plan import RUNS_FILE
+from thesis_repro.reproduction.diff.compute import compute_diff
+from thesis_repro.reproduction.run_plan.plan import RUNS_FILE
 
 MARK = "forensic search"
 
@@ -34,7 +34,7 @@ def found_configurations() -> list[tuple[str, int]]:
 
 
 def _diff_at(config, plan_config, kind, run, rpm, results):
-    from thesis_repro.reproduction.run_plan import build_plan
+    from thesis_repro.reproduction.run_plan.resolution import build_plan
     plan = build_plan(plan_config)
     resolution = plan.resolve(run, kind, rpm)
     assert resolution.status == "planned", resolution

@@ -14,7 +14,7 @@ from thesis_repro.scheduling import case_batches, case_steps, max_cases_per_job,
 from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage import tracking
 from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
-from thesis_repro.studies.forensics import forensic_cases
+from thesis_repro.studies.forensics.cases import forensic_cases
 from thesis_repro.studies.settings import load_report_settings, report_settings_file
 
 try:

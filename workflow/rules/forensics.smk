@@ -3,7 +3,9 @@
 # (tracked, NetCDF, run record) to results/forensics/runs/..., then ranked against the block's
 # published cells with the diff's measure: results/forensics/{block}.csv and summary.json.
 # Not part of the default target (about 2200 cases): `snakemake -j2 forensics`.
-from thesis_repro.studies.forensics import baseline_files, case_jobs, load_spaces, output_files
+from thesis_repro.studies.forensics.cases import baseline_files, case_jobs
+from thesis_repro.studies.forensics.loading import load_spaces
+from thesis_repro.studies.forensics.ranking import output_files
 
 # The shipped spaces need the thesis fidelity and the speeds and designs of their blocks: a
 # workflow configuration without them (a small or corrected-only run) has no forensic search,

@@ -17,7 +17,7 @@ from thesis_repro.reproduction.comparison import (
     with_held_designs,
 )
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import THESIS_POINTS
 
 

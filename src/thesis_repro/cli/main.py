@@ -2,7 +2,7 @@
 
 ``simulate`` and ``designs`` (:mod:`thesis_repro.cli.cases`), ``stats`` and ``diff``
 (:mod:`thesis_repro.cli.results`), ``compare`` (:mod:`thesis_repro.cli.compare`), ``runs``
-(:mod:`thesis_repro.cli.runs`), ``report``
+(:mod:`thesis_repro.cli.runs.commands`), ``report``
 (:mod:`thesis_repro.cli.report`). A configuration problem ends with exit status 2 and one
 line naming the field; a diverged case with exit status 3; a run whose output window did not
 fill with exit status 4; never with a traceback. A command whose reader goes away (``thesis-repro
@@ -17,7 +17,8 @@ import os
 import sys
 from pathlib import Path
 
-from thesis_repro.cli import cases, compare, report, results, runs
+from thesis_repro.cli import cases, compare, report, results
+from thesis_repro.cli.runs import commands as runs
 from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError, WindowIncompleteError
 from thesis_repro.jobs import package_logging
 

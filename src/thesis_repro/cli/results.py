@@ -12,8 +12,12 @@ import xarray as xr
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, StatisticsError
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, run_statistics
-from thesis_repro.reproduction.diff import DEFAULT_TOLERANCE, EXIT_NOT_COMPUTED, EXIT_OUTSIDE, compute_diff
-from thesis_repro.reproduction.run_plan import RUNS_FILE, STATISTICS_TABLES
+from thesis_repro.reproduction.diff.cells import DEFAULT_TOLERANCE, EXIT_NOT_COMPUTED, EXIT_OUTSIDE
+from thesis_repro.reproduction.diff.compute import compute_diff
+from thesis_repro.reproduction.diff.csv_table import diff_csv
+from thesis_repro.reproduction.diff.json_document import diff_json
+from thesis_repro.reproduction.diff.markdown import diff_markdown
+from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, STATISTICS_TABLES
 
 
 def _default_results(config: dict) -> Path:
@@ -25,7 +29,7 @@ def command_diff(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     diff = compute_diff(config, args.results or _default_results(config), args.runs, args.tolerance,
                         [args.table] if args.table is not None else None)
-    print({"md": diff.to_markdown, "csv": diff.to_csv, "json": diff.to_json}[args.format](), end="")
+    print({"md": diff_markdown, "csv": diff_csv, "json": diff_json}[args.format](diff), end="")
     return diff.exit_code
 
 

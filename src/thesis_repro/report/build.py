@@ -28,9 +28,11 @@ from thesis_repro.report.document import Cell, Figure, Section, Table, Text, tex
 from thesis_repro.report.findings import Findings, tracked_runs
 from thesis_repro.report.footer import collect
 from thesis_repro.report.forensics import forensics_section
-from thesis_repro.reproduction.diff import Diff, percent, read_diff
+from thesis_repro.reproduction.diff.compute import Diff
+from thesis_repro.reproduction.diff.files import read_diff
+from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import DIFF_JSON, display_path
 from thesis_repro.studies.settings import load_report_settings

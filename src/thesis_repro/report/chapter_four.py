@@ -21,7 +21,7 @@ from thesis_repro.report.spectrum_features import (
     psplot_test_signal,
     spectral_peaks,
 )
-from thesis_repro.reproduction.diff import Diff
+from thesis_repro.reproduction.diff.compute import Diff
 from thesis_repro.reproduction.results import Case, ResultSet
 from thesis_repro.spectral import THESIS_BAND_HZ, THESIS_POINTS, amplitude_spectrum
 

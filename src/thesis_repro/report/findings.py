@@ -16,9 +16,10 @@ from thesis_repro.report.evidence import kernel_speed, spread, window_artefacts
 from thesis_repro.report.model_tables import mass_table
 from thesis_repro.report.numeric_tables import FLAG_NAMES
 from thesis_repro.report.spectrum_features import drift_ratio, largest_peak_near
-from thesis_repro.reproduction.diff import Diff, percent
+from thesis_repro.reproduction.diff.compute import Diff
+from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import KINDS
+from thesis_repro.reproduction.run_plan.plan import KINDS
 from thesis_repro.spectral import band_bins, frequency_resolution_hz
 from thesis_repro.storage.layout import display_path
 from thesis_repro.storage.tracking import Store, default_db_path

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from thesis_repro.report import figures
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
-from thesis_repro.reproduction.diff import percent
-from thesis_repro.studies.forensics import read_forensics
+from thesis_repro.reproduction.diff.markdown import percent
+from thesis_repro.studies.forensics.ranking import read_forensics
 
 #: Candidates shown per block in the ranking table.
 TOP = 10

@@ -1,6 +1,6 @@
 """Thesis Tables 3–11 as report tables: published, as run, as printed and relative error.
 
-Every number comes from the diff (:class:`thesis_repro.reproduction.diff.Diff`): each published cell
+Every number comes from the diff (:class:`thesis_repro.reproduction.diff.compute.Diff`): each published cell
 with its two comparisons; nothing is compared here. A statistics table (3–5, 7–9, 11) has a
 heading row per printed block, then one row per engine speed (column groups: sum/max of
 points 10 and 19); a peak table (6, 10) a heading row per mass point, then one row per
@@ -13,8 +13,10 @@ from __future__ import annotations
 
 from thesis_repro.report.catalogue import TABLES
 from thesis_repro.report.document import Cell, Table
-from thesis_repro.reproduction.diff import COMPUTED, CellDiff, Diff, percent
-from thesis_repro.reproduction.run_plan import KINDS
+from thesis_repro.reproduction.diff.cells import COMPUTED, CellDiff
+from thesis_repro.reproduction.diff.compute import Diff
+from thesis_repro.reproduction.diff.markdown import percent
+from thesis_repro.reproduction.run_plan.plan import KINDS
 
 #: Column groups of a statistics block, in the thesis's order.
 STATISTIC_COLUMNS = (("sum", 10), ("max", 10), ("sum", 19), ("max", 19))

@@ -25,7 +25,7 @@ from thesis_repro.report.document import Cell, Figure, Section, Table, text
 from thesis_repro.report.footer import collect
 from thesis_repro.reproduction.comparison import STATISTICS, change_text
 from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan import build_plan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import rpm_label, run_file

@@ -21,7 +21,7 @@ import xarray as xr
 
 from thesis_repro.config.case import case_config, config_hash
 from thesis_repro.reproduction.band_tables import read_peaks, read_rows
-from thesis_repro.reproduction.run_plan import RunPlan
+from thesis_repro.reproduction.run_plan.plan import RunPlan
 from thesis_repro.storage.layout import design_table_paths, record_path, rpm_label, run_file
 from thesis_repro.storage.run_records import read_run_record
 

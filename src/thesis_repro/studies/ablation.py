@@ -14,7 +14,7 @@ tables (:func:`thesis_repro.reproduction.diff.compute_diff`) — the same code a
 
 Layout under ``{results}/ablation/{switch}/``: ``runs.yaml`` (the rewritten runs file),
 ``runs/…`` (case files with their run records) and ``tables/…``
-(as in ``results/``), ``diff.json`` (:meth:`Diff.to_json`).
+(as in ``results/``), ``diff.json`` (:func:`~thesis_repro.reproduction.diff.json_document.diff_json`).
 The baseline with every switch on is the same restricted diff over the workflow's results
 (:func:`baseline_diff`).
 """
@@ -30,8 +30,10 @@ import yaml
 from thesis_repro.config.loader import read_yaml
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.band_tables import write_tables
-from thesis_repro.reproduction.diff import Diff, compute_diff
-from thesis_repro.reproduction.run_plan import RUNS_FILE, RunPlan, build_plan
+from thesis_repro.reproduction.diff.compute import Diff, compute_diff
+from thesis_repro.reproduction.diff.json_document import diff_json
+from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, RunPlan
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.studies.settings import AblationGroup, ReportSettings
 
@@ -138,7 +140,7 @@ def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, res
     write_tables(root, plan.fidelity, ablation_files_by_design(plan))
     group = settings.ablation_switches[switch]
     diff = compute_diff(restricted, root, plan.source, tables=list(group.tables), plan=plan)
-    return write_text_atomic(diff.to_json(), root / "diff.json")
+    return write_text_atomic(diff_json(diff), root / "diff.json")
 
 
 def baseline_diff(config: dict, settings: ReportSettings, group: AblationGroup, results_dir: Path | str,

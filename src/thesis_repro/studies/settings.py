@@ -26,7 +26,7 @@ import numpy as np
 from thesis_repro.config.loader import DEFAULTS_DIR, read_yaml
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_type
-from thesis_repro.reproduction.run_plan import RUNS_FILE, STATISTICS_TABLES
+from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, STATISTICS_TABLES
 
 #: The report configuration of the repository.
 REPORT_SETTINGS_FILE = DEFAULTS_DIR / "report.yaml"

@@ -1,0 +1,181 @@
+"""Loading and validation of the declared search spaces (``config/forensics/{block}.yaml``), before
+anything runs: every error names the file, the entry and the field."""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import replace
+from pathlib import Path
+
+from thesis_repro.config.case import case_config, override_keys
+from thesis_repro.config.loader import read_yaml
+from thesis_repro.errors import ConfigError
+from thesis_repro.studies.forensics.space import CASES_PER_JOB, FORENSICS_DIR, WINDOW_KEYS, Candidate, SearchSpace
+
+_SPACE_KEYS = {"block", "speeds_rpm", "design", "description", "windows", "candidates", "cases_per_job"}
+_ENTRY_KEYS = {"name", "set", "together", "windows"}
+
+
+def _values(value, where: str) -> list:
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f"{where}: must be a non-empty list of values")
+    for item in value:
+        if isinstance(item, (dict, list)) or item is None:
+            raise ConfigError(f"{where}: {item!r} is not a scalar value (number, true/false or a name)")
+    return value
+
+
+def _window(value, where: str) -> tuple[tuple[str, object], ...]:
+    if not isinstance(value, dict) or not value:
+        raise ConfigError(f"{where}: a window is a mapping of {', '.join(WINDOW_KEYS)} to values, e.g. {{t_skip: 0.7}}")
+    for key, item in value.items():
+        if key not in WINDOW_KEYS:
+            raise ConfigError(f"{where}: {key!r} is not a window setting; allowed: {', '.join(WINDOW_KEYS)}")
+        _values([item], f"{where}.{key}")
+    return tuple(value.items())
+
+
+def _windows(value, where: str) -> list[tuple]:
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f"{where}: must be a non-empty list of windows, e.g. [{{t_skip: 0.7}}]")
+    return [_window(w, f"{where}[{i}]") for i, w in enumerate(value)]
+
+
+def _entry_candidates(entry, where: str, design: str, default_windows: list, allowed: set) -> list[Candidate]:
+    if not isinstance(entry, dict):
+        raise ConfigError(f"{where}: must be a mapping with keys among: {', '.join(sorted(_ENTRY_KEYS))}")
+    for key in entry:
+        if key not in _ENTRY_KEYS:
+            raise ConfigError(f"{where}: unknown field {key!r}; allowed: {', '.join(sorted(_ENTRY_KEYS))}")
+    name = entry.get("name")
+    if not isinstance(name, str) or not name.strip():
+        raise ConfigError(f"{where}.name: must be a non-empty text (what the entry varies)")
+    axes: list[list[tuple]] = []
+    settings = entry.get("set") or {}
+    if not isinstance(settings, dict):
+        raise ConfigError(f"{where}.set: must map override keys to lists of values")
+    for key, values in settings.items():
+        _check_key(key, f"{where}.set", allowed)
+        axes.append([((key, v),) for v in _values(values, f"{where}.set.{key}")])
+    together = entry.get("together") or []
+    if not isinstance(together, list):
+        raise ConfigError(f"{where}.together: must be a list of axes, each a list of mappings KEY: VALUE")
+    for index, axis in enumerate(together):
+        here = f"{where}.together[{index}]"
+        if not isinstance(axis, list) or not axis or not all(isinstance(a, dict) and a for a in axis):
+            raise ConfigError(f"{here}: must be a non-empty list of mappings KEY: VALUE (alternatives)")
+        for alternative in axis:
+            for key, value in alternative.items():
+                _check_key(key, here, allowed)
+                _values([value], f"{here}.{key}")
+        axes.append([tuple(a.items()) for a in axis])
+    windows = _windows(entry["windows"], f"{where}.windows") if "windows" in entry else default_windows
+    candidates = []
+    for combination in itertools.product(*axes):
+        chosen = tuple(item for part in combination for item in part)
+        keys = [k for k, _ in chosen]
+        if len(set(keys)) != len(keys):
+            raise ConfigError(f"{where}: a key is set twice in one candidate ({', '.join(keys)})")
+        for window in windows:
+            candidates.append(Candidate(design, chosen, window, name.strip()))
+    return candidates
+
+
+def _check_key(key, where: str, allowed: set) -> None:
+    if key in WINDOW_KEYS:
+        raise ConfigError(f"{where}: {key!r} changes only the output window; declare it under 'windows'")
+    if key not in allowed:
+        raise ConfigError(f"{where}: {key!r} is not an override of the design; allowed: {', '.join(sorted(allowed))}")
+
+
+def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: dict | None = None) -> SearchSpace:
+    """Read and validate one search space file against the workflow ``config``.
+
+    Every error names the file and the field: unknown fields, an unknown block (not a run of the
+    runs file) or design, a speed the workflow does not run, an override key that is not a
+    parameter, solver setting or switch of the design, a duplicate candidate.
+    """
+    source = str(path)
+    document = read_yaml(Path(path))
+    if not isinstance(document, dict):
+        raise ConfigError(f"{source}: must be a mapping with keys among: {', '.join(sorted(_SPACE_KEYS))}")
+    for key in document:
+        if key not in _SPACE_KEYS:
+            raise ConfigError(f"{source}: unknown field {key!r}; allowed: {', '.join(sorted(_SPACE_KEYS))}")
+    for key in ("block", "speeds_rpm", "design", "windows", "candidates"):
+        if key not in document:
+            raise ConfigError(f"{source}: required field {key!r} is missing")
+    block = document["block"]
+    if published_speeds is not None and block not in published_speeds:
+        raise ConfigError(f"{source}: block: {block!r} is not a run of the runs file; allowed: "
+                          f"{', '.join(sorted(published_speeds))}")
+    design = document["design"]
+    if design not in config["design_table"]:
+        raise ConfigError(f"{source}: design: {design!r} is not defined in {config['sources']['designs']}; "
+                          f"allowed: {', '.join(sorted(config['design_table']))}")
+    speeds = document["speeds_rpm"]
+    if not isinstance(speeds, list) or not speeds:
+        raise ConfigError(f"{source}: speeds_rpm: must be a non-empty list of rev/min")
+    resolved = []
+    for rpm in speeds:
+        speed = next((r for r in config["speeds_rpm"] if r == rpm and not isinstance(rpm, bool)), None)
+        if speed is None:
+            raise ConfigError(f"{source}: speeds_rpm: {rpm!r} is not among the workflow's speeds_rpm "
+                              f"({', '.join(map(str, config['speeds_rpm']))})")
+        resolved.append(speed)
+    per_job = document.get("cases_per_job", CASES_PER_JOB)
+    if isinstance(per_job, bool) or not isinstance(per_job, int) or per_job < 1:
+        raise ConfigError(f"{source}: cases_per_job: {per_job!r} must be a positive integer")
+    entries = document["candidates"]
+    if not isinstance(entries, list) or not entries:
+        raise ConfigError(f"{source}: candidates: must be a non-empty list of entries")
+    allowed = set(override_keys(case_config(config, design, resolved[0], fidelity))) - {"rpm", *WINDOW_KEYS}
+    windows = _windows(document["windows"], f"{source}: windows")
+    base = case_config(config, design, resolved[0], fidelity)
+    paths = override_keys(base)
+
+    def configured(key):
+        value = base
+        for part in paths[key]:
+            value = value[part]
+        return value
+
+    candidates: list[Candidate] = []
+    seen: dict[str, str] = {}
+    for index, entry in enumerate(entries):
+        where = f"{source}: candidates[{index}]"
+        for candidate in _entry_candidates(entry, where, design, windows, allowed):
+            candidate = replace(candidate, changes=tuple((k, v) for k, v in candidate.settings if configured(k) != v))
+            if candidate.id in seen:
+                raise ConfigError(f"{where}: candidate {candidate.label!r} is declared twice "
+                                  f"(also in {seen[candidate.id]})")
+            seen[candidate.id] = where
+            candidates.append(candidate)
+    return SearchSpace(source, block, tuple(resolved), design, str(document.get("description", "")).strip(),
+                       tuple(candidates), per_job)
+
+
+def spaces_directory(config: dict) -> Path:
+    """The directory of the search spaces: the workflow's ``forensics_spaces`` or :data:`FORENSICS_DIR`."""
+    return Path(config.get("forensics_spaces") or FORENSICS_DIR)
+
+
+def load_spaces(config: dict, directory: Path | str | None = None, runs: list[str] | None = None) -> list[SearchSpace]:
+    """Every search space of ``directory`` (``*.yaml``, by file name; default
+    :func:`spaces_directory`), validated.
+
+    ``runs`` are the run names of the runs file (checked if given). Two spaces of one block are
+    refused.
+    """
+    directory = Path(directory) if directory is not None else spaces_directory(config)
+    if not directory.is_dir():
+        raise ConfigError(f"{directory}: no such directory of forensic search spaces")
+    fidelity = "thesis" if "thesis" in config["fidelities"] else config["fidelities"][0]
+    known = dict.fromkeys(runs) if runs is not None else None
+    spaces: list[SearchSpace] = []
+    for path in sorted(directory.glob("*.yaml")):
+        space = load_space(path, config, fidelity, known)
+        if any(s.block == space.block for s in spaces):
+            raise ConfigError(f"{path}: block {space.block!r} already has a search space")
+        spaces.append(space)
+    return spaces
