@@ -318,7 +318,7 @@
   why: the time coordinate taken from the (drifting) listing clock
 - id: netcdf-no-code-version
   file: storage/netcdf.py
-  find: "attrs.update({f\"code_{k}\": _attr(v) for k, v in code_version().items()})"
+  find: "attrs.update(_prefixed(\"code\", code_version()))"
   replace: "attrs.update({})"
   tests: [tests/storage/test_netcdf_metadata.py]
   why: the code version missing from the provenance

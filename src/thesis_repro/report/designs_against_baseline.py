@@ -23,9 +23,9 @@ from thesis_repro.reproduction.comparison import (
     change_text,
     compare_runs,
     compare_sweeps,
-    percent_text,
     ranges_text,
 )
+from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.layout import rpm_label
@@ -42,7 +42,7 @@ def _change_cell(relative: float | None, status: str) -> Cell:
     if relative == 0:
         return Cell("same")
     side = "lower" if relative < 0 else "higher"
-    return Cell(f"{percent_text(abs(relative))} {side}", "better" if relative < 0 else "worse",
+    return Cell(f"{percent(abs(relative))} {side}", "better" if relative < 0 else "worse",
                 css="ok" if relative < 0 else "fail")
 
 

@@ -31,6 +31,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.errors import ConfigError
+from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.layout import display_path, rpm_label
@@ -47,11 +48,6 @@ SWEEP_FIDELITY = "corrected"
 OK = "ok"
 
 
-def percent_text(fraction: float) -> str:
-    """A dimensionless fraction as a percentage with three significant digits (0.192 -> ``19.2 %``)."""
-    return f"{100 * fraction:.3g} %"
-
-
 def change_text(relative: float | None, baseline: str) -> str:
     """``relative`` = design / baseline − 1 in words: ``19.2 % lower than free_end (better)``,
     ``22 % higher than free_end (worse)``, ``same as free_end``; ``—`` without a value."""
@@ -60,7 +56,7 @@ def change_text(relative: float | None, baseline: str) -> str:
     if relative == 0:
         return f"same as {baseline}"
     side, verdict = ("lower", "better") if relative < 0 else ("higher", "worse")
-    return f"{percent_text(abs(relative))} {side} than {baseline} ({verdict})"
+    return f"{percent(abs(relative))} {side} than {baseline} ({verdict})"
 
 
 def _relative(value: float | None, baseline_value: float | None) -> float | None:

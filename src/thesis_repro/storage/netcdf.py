@@ -68,6 +68,28 @@ def _int32(values: np.ndarray, name: str) -> np.ndarray:
     return values.astype(np.int32)
 
 
+def _title(case: dict) -> str:
+    return (f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
+            f"{case['fidelity']} fidelity")
+
+
+def _identity(case: dict, status: str) -> dict:
+    """The attributes naming the case a file holds (design, rpm [rev/min], fidelity) and its ``status``."""
+    return {"format_version": FORMAT_VERSION, "design": case["design"], "design_type": case["absorber"]["type"],
+            "rpm": float(case["rpm"]), "rpm_units": "rev/min", "fidelity": case["fidelity"], "status": status}
+
+
+def _configuration(case: dict) -> dict:
+    """The effective configuration (JSON), its SHA-256 and the time the file was made (UTC)."""
+    return {"config_hash": config_hash(case), "config_json": json.dumps(case, sort_keys=True),
+            "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")}
+
+
+def _prefixed(prefix: str, values: dict) -> dict:
+    """``values`` as attributes ``{prefix}_{key}`` (booleans and None made storable, :func:`_attr`)."""
+    return {f"{prefix}_{k}": _attr(v) for k, v in values.items()}
+
+
 def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool = False) -> xr.Dataset:
     """An :class:`xarray.Dataset` of one case with CF-style attributes and provenance.
 
@@ -98,35 +120,26 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
             "units": "rad", "long_name": "rotation of the absorber's extra degrees of freedom"})
         coords["absorber_dof"] = ("absorber_dof", list(result.extra_dof_names))
     attrs = {
-        "title": f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
-                 f"{case['fidelity']} fidelity",
+        "title": _title(case),
         **cf_attributes(f"{case['design']} at {case['rpm']} rev/min ({case['fidelity']}) simulated",
                         "W. S. Pope (1997), Appendix A listings; see docs/fidelity-switches.md"),
-        "format_version": FORMAT_VERSION,
-        "design": case["design"],
-        "design_type": case["absorber"]["type"],
-        "rpm": float(case["rpm"]),
-        "rpm_units": "rev/min",
-        "fidelity": case["fidelity"],
-        "status": result.status,
+        **_identity(case, result.status),
         "window_incomplete_allowed": int(allow_incomplete),
         "n_steps": result.n_steps,
         "wall_time_s": result.wall_time_s,
         "us_per_step": result.us_per_step,
-        "config_hash": config_hash(case),
-        "config_json": json.dumps(case, sort_keys=True),
-        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        **_configuration(case),
+        **_prefixed("switch", case["switches"]),
+        **_prefixed("solver", case["solver"]),
+        **_prefixed("design", {k: v for k, v in case["absorber"].items() if k not in ("title", "description")}),
     }
-    attrs.update({f"switch_{k}": _attr(v) for k, v in case["switches"].items()})
-    attrs.update({f"solver_{k}": _attr(v) for k, v in case["solver"].items()})
-    attrs.update({f"design_{k}": _attr(v) for k, v in case["absorber"].items() if k not in ("title", "description")})
     # the values the absorber ran with: the design's own unless a switch changed them (then a note says how)
     designed = {k: v for k, v in case["absorber"].items() if k not in ("type", "title", "description")}
-    attrs.update({f"effective_{k}": _attr(v) for k, v in {**designed, **result.effective}.items()})
+    attrs.update(_prefixed("effective", {**designed, **result.effective}))
     attrs["design_changes"] = "; ".join(result.notes) or "none: the design runs as designed"
-    attrs.update({f"code_{k}": _attr(v) for k, v in code_version().items()})
+    attrs.update(_prefixed("code", code_version()))
     attrs.update({f"version_{k.replace('-', '_')}": v for k, v in package_versions().items()})  # CF 2.3 names
-    attrs.update({f"host_{k}": _attr(v) for k, v in host().items()})
+    attrs.update(_prefixed("host", host()))
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
 
@@ -135,26 +148,17 @@ def diverged_dataset(case: dict, error: DivergenceError) -> xr.Dataset:
     ``status`` (``diverged``), ``error``, ``diverged_step``, ``diverged_time_s`` [s] and the
     case's identity and provenance (design, rpm [rev/min], fidelity, config hash and JSON)."""
     return xr.Dataset(attrs={
-        "title": f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
-                 f"{case['fidelity']} fidelity (diverged: no time series)",
+        "title": _title(case) + " (diverged: no time series)",
         "Conventions": "CF-1.8",
-        "format_version": FORMAT_VERSION,
-        "design": case["design"],
-        "design_type": case["absorber"]["type"],
-        "rpm": float(case["rpm"]),
-        "rpm_units": "rev/min",
-        "fidelity": case["fidelity"],
-        "status": "diverged",
+        **_identity(case, "diverged"),
         "error": str(error),
         "diverged_step": int(error.step),
         "diverged_time_s": float(error.time_s),
         "diverged_time_s_units": "s",
-        "config_hash": config_hash(case),
-        "config_json": json.dumps(case, sort_keys=True),
-        "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-        **{f"solver_{k}": _attr(v) for k, v in case["solver"].items()},
-        **{f"code_{k}": _attr(v) for k, v in code_version().items()},
-        **{f"host_{k}": _attr(v) for k, v in host().items()},
+        **_configuration(case),
+        **_prefixed("solver", case["solver"]),
+        **_prefixed("code", code_version()),
+        **_prefixed("host", host()),
     })
 
 

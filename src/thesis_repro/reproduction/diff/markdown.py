@@ -104,7 +104,9 @@ def _grouped_section(diff: Diff, title: str, statuses: tuple[str, ...]) -> list[
 
 
 def percent(value: float | None) -> str:
-    """A relative error as ``0.00164 %`` (three significant digits; empty for None or NaN)."""
+    """A dimensionless fraction as a percentage with three significant digits (``1.64e-5`` ->
+    ``0.00164 %``; empty for None or NaN): the one percentage format of the diff, the
+    comparison of designs and the report."""
     return "" if value is None or not math.isfinite(value) else f"{100 * value:.3g} %"
 
 
