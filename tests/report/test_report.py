@@ -258,6 +258,14 @@ def test_ablation_document_changes_only_the_groups_as_run_specs(project_config):
     (lambda s: s["beyond"].update(sweep_rpm=[1500, 6000, 7]), "beyond.sweep_rpm: the step 7"),
     (lambda s: s["tuning"]["designs"]["flywheel_1"].update(ODF=[8.0, 2.0]), "tuning.designs.flywheel_1.ODF: low"),
     (lambda s: s["tuning"]["designs"].update(flywheel_9={"ODF": [2, 8]}), "tuning.designs.flywheel_9: not a design"),
+    # the structure and types, by the JSON schema (config/schemas/report.schema.yaml)
+    (lambda s: s["beyond"].update(n_modes=0), "beyond.n_modes: 0 is less than the minimum of 1"),
+    (lambda s: s["beyond"].update(n_modes=True), "beyond.n_modes: True is not of type 'integer'"),
+    (lambda s: s["beyond"].update(modes_rpm=float("nan")), "beyond.modes_rpm: nan is not a finite number"),
+    (lambda s: s["ablation"]["groups"]["core"].update(tables=[2]), "ablation.groups.core.tables.0: 2 is not one of"),
+    (lambda s: s["tuning"].update(ranges_rpm=[[1500, 3000, 4500]]),
+     "tuning.ranges_rpm.0: [1500, 3000, 4500] is too long"),
+    (lambda s: s.update(tunnig={}), "'tunnig' was unexpected"),
 ])
 def test_bad_report_settings_are_rejected_naming_the_field(project_config, tmp_path, change, fragment):
     from thesis_repro.studies.settings import REPORT_SETTINGS_FILE
@@ -268,6 +276,16 @@ def test_bad_report_settings_are_rejected_naming_the_field(project_config, tmp_p
     path.write_text(yaml.safe_dump(settings))
     with pytest.raises(ConfigError, match=re.escape(fragment)):
         load_report_settings(project_config, path)
+
+
+def test_the_report_schema_allows_the_statistics_tables_only():
+    """The schema's table list is the run plan's statistics tables (Table 2 is model data)."""
+    from thesis_repro.config.loader import SCHEMA_DIR, read_yaml
+    from thesis_repro.reproduction.run_plan.plan import STATISTICS_TABLES
+
+    schema = read_yaml(SCHEMA_DIR / "report.schema.yaml")
+    tables = schema["properties"]["ablation"]["properties"]["groups"]["additionalProperties"]["properties"]["tables"]
+    assert tuple(tables["items"]["enum"]) == STATISTICS_TABLES
 
 
 def test_psplot_test_signal_peaks_at_its_components():
