@@ -258,7 +258,7 @@ def test_ablation_document_changes_only_the_groups_as_run_specs(project_config):
     (lambda s: s["beyond"].update(sweep_rpm=[1500, 6000, 7]), "beyond.sweep_rpm: the step 7"),
     (lambda s: s["tuning"]["designs"]["flywheel_1"].update(ODF=[8.0, 2.0]), "tuning.designs.flywheel_1.ODF: low"),
     (lambda s: s["tuning"]["designs"].update(flywheel_9={"ODF": [2, 8]}), "tuning.designs.flywheel_9: not a design"),
-    # the structure and types, by the JSON schema (config/schemas/report.schema.yaml)
+    # the structure and types, by the JSON schema (src/thesis_repro/config/schemas/report.schema.yaml)
     (lambda s: s["beyond"].update(n_modes=0), "beyond.n_modes: 0 is less than the minimum of 1"),
     (lambda s: s["beyond"].update(n_modes=True), "beyond.n_modes: True is not of type 'integer'"),
     (lambda s: s["beyond"].update(modes_rpm=float("nan")), "beyond.modes_rpm: nan is not a finite number"),

@@ -12,8 +12,8 @@ Sections (units: rev/min, Hz, in):
 * ``reference_values``: numbers the thesis text quotes without tabulating them (overlaid).
 
 :func:`load_report_settings` validates the file against its JSON schema
-(``config/schemas/report.schema.yaml``, by the configuration loader), then against the loaded
-workflow configuration and the runs file; every error is a
+(``src/thesis_repro/config/schemas/report.schema.yaml``, by the configuration loader), then
+against the loaded workflow configuration and the runs file; every error is a
 :class:`~thesis_repro.errors.ConfigError` naming the file and the field.
 """
 
