@@ -47,7 +47,7 @@ def test_designs_lists_parameters_with_units(capsys):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["simulate", "ideal_7", "--rpm", "3000"], "design 'ideal_7'"),
+    (["simulate", "ideal_7", "--rpm", "3000"], "design: 'ideal_7' is not defined; allowed: "),
     (["simulate", "free_end", "--rpm", "-3000"], "rpm"),
     (["simulate", "free_end", "--rpm", "3000", "--fidelity", "exact"], "--fidelity"),
     (["simulate", "free_end", "--rpm", "3000", "--set", "bdamp=-1"], "'bdamp'"),
