@@ -1,10 +1,20 @@
-"""The frequency-domain work of the workflow: the dense sweeps and the absorber tuning.
+"""The frequency-domain work of the workflow: modes and Campbell, the dense sweeps, the tuning.
 
     python benchmarks/frequency.py [--designs free_end roller_1] [--tuning-designs roller_7]
                                    [--range 1500 6000] [--repeat 3]
 
-Prints the wall-clock time [s] (best of --repeat, with the CPU time of that run) of
+Old against new, side by side: run the same script on both checkouts in turn, e.g.
 
+    farm-bench -n 3 --timeout 3000 --vs "sh -c 'PYTHONPATH=OLD/src exec python benchmarks/frequency.py \
+        --repeat 1 >>/tmp/old.txt 2>&1'" -- sh -c 'PYTHONPATH=NEW/src exec python benchmarks/frequency.py \
+        --repeat 1 >>/tmp/new.txt 2>&1'
+
+(only public functions are timed, so the script runs on either). Prints the wall-clock time [s]
+(best of --repeat, with the CPU time of that run) of
+
+* the modal table and the Campbell diagram with its critical speeds of the designs, as rule
+  ``beyond_modes`` computes them (:func:`thesis_repro.studies.beyond_thesis.modes_dataset`,
+  :func:`~thesis_repro.studies.beyond_thesis.campbell_dataset`);
 * the dense sweep of each design (default: every workflow design) over the report's grid
   (``beyond.sweep_rpm`` of config/report.yaml, 451 speeds), as rule ``beyond_sweep`` runs it
   (:func:`thesis_repro.frequency.steady_state.sweep`);
@@ -30,6 +40,7 @@ from thesis_repro.config.case import case_config
 from thesis_repro.config.loader import load_config
 from thesis_repro.frequency.steady_state import steady_state, sweep
 from thesis_repro.frequency.tuning import tune
+from thesis_repro.studies.beyond_thesis import campbell_dataset, modes_dataset
 from thesis_repro.studies.settings import load_report_settings
 
 
@@ -58,6 +69,11 @@ def main() -> None:
     tuned = settings.tuning_designs if args.tuning_designs is None else args.tuning_designs
 
     steady_state(case_config(config, "free_end", 3000.0, "corrected"))  # force series, numba, caches
+    for name, work in (("modes_s", partial(modes_dataset, config, designs, settings.modes_rpm, settings.n_modes)),
+                       ("campbell_s", partial(campbell_dataset, config, designs, settings.campbell_rpm,
+                                              settings.n_modes))):
+        seconds = best_time(work, args.repeat)
+        print(f"{name} {seconds[0]:.2f}   (cpu {seconds[1]:.2f}; {len(designs)} designs)", flush=True)
     sweeps = np.zeros(2)
     for design in designs:
         seconds = best_time(partial(sweep, config, design, settings.sweep_rpm, max_order=settings.sweep_max_order),

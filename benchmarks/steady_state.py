@@ -1,9 +1,13 @@
-"""Dense speed sweep: frequency-domain steady state against the RK4 solver, side by side.
+"""Dense speed sweep: batched against per-speed frequency-domain steady state, and against RK4.
 
     python benchmarks/steady_state.py [--design free_end] [--step 10] [--rk4-rpm 3000 5000]
 
 Runs the frequency-domain sweep 1500–6000 rev/min every --step rev/min
-(:func:`thesis_repro.frequency.steady_state.sweep`, compilation and the one-off force series excluded),
+(:func:`thesis_repro.frequency.steady_state.sweep`, compilation and the one-off force series excluded:
+one linear model and one eigendecomposition per design, the Woodbury update for a speed-dependent
+machine), then the same speeds one :func:`~thesis_repro.frequency.steady_state.steady_state` at a
+time (a linear model and an eigendecomposition per speed: what the sweep did for the rollers and
+elastomers before), side by side, with the largest relative difference of their band statistics;
 then one corrected-fidelity RK4 case at each --rk4-rpm speed. RK4 time scales with the number
 of steps, 150 revolutions / (rpm/60) / dt, so the RK4 time of the whole sweep is estimated as
 (measured µs per step) × (total steps of all its speeds). Prints both times and their ratio.
@@ -34,9 +38,16 @@ def main() -> None:
 
     steady_state(case_config(config, args.design, 3000.0, "corrected"))  # force series, numba, caches
     start = time.perf_counter()
-    sweep(config, args.design, rpms)
+    table = sweep(config, args.design, rpms)
     sweep_s = time.perf_counter() - start
-    print(f"frequency_domain_sweep_s {sweep_s:.2f}   ({rpms.size} speeds, {args.design})")
+    print(f"frequency_domain_sweep_s {sweep_s:.2f}   ({rpms.size} speeds, {args.design}, batched)")
+    start = time.perf_counter()
+    single = [steady_state(case_config(config, args.design, float(rpm), "corrected")).statistics() for rpm in rpms]
+    single_s = time.perf_counter() - start
+    gap = max(abs(table[stat].sel(point=p).values[i] / row[f"{stat}_{p}"] - 1)
+              for i, row in enumerate(single) for stat in ("sum", "max") for p in table["point"].values)
+    print(f"per_speed_steady_states_s {single_s:.2f}   (ratio per-speed/batched {single_s / sweep_s:.1f}; largest "
+          f"relative difference of the band statistics {gap:.1e})")
 
     per_step = []
     for rpm in args.rk4_rpm:

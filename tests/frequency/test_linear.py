@@ -14,8 +14,16 @@ import math
 import numpy as np
 import pytest
 
+import thesis_repro.frequency.linear
 from helpers.beam import SPAN, second_moment_of_area, uniform_beam_case
-from thesis_repro.frequency.linear import element_load_matrix, from_kernel_inputs, linear_model
+from thesis_repro.frequency.linear import (
+    check_speed_family,
+    element_load_matrix,
+    from_kernel_inputs,
+    linear_model,
+    models_by_speed,
+    speed_family,
+)
 from thesis_repro.model.absorbers.base import (
     COUPLING_CENTRIFUGAL,
     COUPLING_DAMPER_FORCE,
@@ -193,3 +201,35 @@ def test_piston_forces_act_along_minus_y_at_the_piston_points(make_case):
     assert sorted(rows + 1) == [4, 8, 12, 16]  # mass points of the pistons
     assert np.all(model.piston_load[rows, columns] == -1.0)
     assert math.isclose(np.abs(model.piston_phases).max(), 3 * math.pi)  # the text's 4-1-3-2 phases
+
+
+SHIPPED_DESIGNS = ("free_end", "ideal_10", "flywheel_2", "roller_1", "roller_7", "elastomer_1", "elastomer_2")
+
+
+@pytest.mark.parametrize("design", SHIPPED_DESIGNS)
+def test_speed_family_is_the_linear_model_at_every_speed(make_case, design):
+    """One assembly, the Ω² entry updated: bit for bit the model built at each speed."""
+    case = make_case(design, 1500, "corrected")
+    family = speed_family(case)
+    assert family.speed_dependent == design.startswith(("roller", "elastomer"))
+    for rpm in (1500.0, 2210.0, 4000.0, 6000.0):
+        assert check_speed_family(family, case, rpm)
+        assert np.array_equal(family.at(rpm).stiffness, linear_model(make_case(design, rpm, "corrected")).stiffness)
+
+
+def test_a_family_that_is_not_the_model_is_not_taken(make_case, monkeypatch):
+    """Negative controls: a family one ulp off in its centrifugal coefficient, or checked against
+    another machine, fails the check; a family whose Ω² rounds otherwise than the absorber's is
+    not used by models_by_speed, which then builds each speed afresh."""
+    case = make_case("roller_1", 1500, "corrected")
+    family = speed_family(case)
+    off = dataclasses.replace(family, coefficients=np.nextafter(family.coefficients, np.inf))
+    assert check_speed_family(family, case, 6000.0)
+    assert not check_speed_family(off, case, 6000.0)
+    assert not check_speed_family(family, {**case, "absorber": {**case["absorber"], "viscous": 1e-4}}, 6000.0)
+    exact = thesis_repro.frequency.linear.centrifugal_speed_squared
+    monkeypatch.setattr(thesis_repro.frequency.linear, "centrifugal_speed_squared",
+                        lambda rpm: exact(rpm) * (1 + 1e-15))
+    model_at = models_by_speed(case, 6000.0)
+    assert not check_speed_family(speed_family(case), case, 6000.0)
+    assert np.array_equal(model_at(3000.0).stiffness, linear_model(make_case("roller_1", 3000, "corrected")).stiffness)

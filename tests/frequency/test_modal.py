@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from helpers.beam import SPAN, first_mode_shape, second_moment_of_area, uniform_beam_case, zero_crossing_frequency
-from thesis_repro.frequency.campbell import campbell, critical_speeds, engine_orders
+from thesis_repro.frequency.campbell import campbell, critical_grid, critical_speeds, engine_orders
 from thesis_repro.frequency.linear import linear_model
-from thesis_repro.frequency.modal import modes
+from thesis_repro.frequency.modal import damped_frequencies_hz, modes
 from thesis_repro.solver.simulate import simulate
 
 DIAMETER = 2.25   # in
@@ -114,3 +114,27 @@ def test_campbell_names_a_bad_argument(project_config):
         campbell(project_config, "free_end", [3000.0])
     with pytest.raises(ValueError, match="design"):
         campbell(project_config, "no_such_design", [1500.0, 6000.0])
+
+
+@pytest.mark.parametrize("design", ["free_end", "roller_7", "elastomer_1"])
+def test_campbell_is_the_modes_at_each_speed(project_config, make_case, design):
+    """One linear model per design, its Ω² entry updated per speed: bit for bit the modes of
+    the model built at each speed; the eigenvalue-only frequencies of the root finding too."""
+    speeds = [1500.0, 2750.0, 6000.0]
+    table = campbell(project_config, design, speeds, n_modes=5)
+    for i, rpm in enumerate(speeds):
+        model = linear_model(make_case(design, rpm, "corrected"))
+        assert np.array_equal(table["frequency_hz"].values[i], modes(model).frequency_hz[:5])
+        assert np.array_equal(damped_frequencies_hz(model), modes(model).frequency_hz)
+
+
+def test_critical_speeds_reuse_the_campbell_table(project_config):
+    """Given its own grid's Campbell table the crossings are those found without it; a table on
+    another grid is refused (negative control)."""
+    grid = critical_grid((1500.0, 6000.0), 250.0)
+    table = campbell(project_config, "roller_1", grid, n_modes=3)
+    alone = critical_speeds(project_config, "roller_1", n_modes=3, grid_step=250.0)
+    assert alone
+    assert critical_speeds(project_config, "roller_1", n_modes=3, grid_step=250.0, table=table) == alone
+    with pytest.raises(ValueError, match="table"):
+        critical_speeds(project_config, "roller_1", n_modes=3, grid_step=50.0, table=table)

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from thesis_repro.frequency.linear import linear_model
+from thesis_repro.frequency.linear import linear_model, speed_family
 from thesis_repro.frequency.modal import modes
 from thesis_repro.frequency.steady_state import (
+    FamilySolver,
     HarmonicSolver,
     _divide_by_pole,
     harmonic_count,
@@ -105,19 +106,47 @@ def test_rk4_converges_to_the_frequency_domain_at_first_order(make_case):
     assert gaps[1] < 0.65 * gaps[0]
 
 
-def test_sweep_matches_single_cases(project_config, make_case):
-    """The sweep reuses the eigendecomposition where the machine does not change; the roller's
-    changes with speed. Either way each speed equals its own steady state."""
-    for design in ("free_end", "roller_7"):
-        table = sweep(project_config, design, [3000.0, 4210.0], max_order=6)
-        for rpm in (3000.0, 4210.0):
-            state = steady_state(make_case(design, rpm, "corrected"))
-            single = state.statistics()
-            for point in (10, 19):
-                assert table["sum"].sel(rpm=rpm, point=point).item() == pytest.approx(single[f"sum_{point}"], rel=1e-12)
-                assert table["max"].sel(rpm=rpm, point=point).item() == pytest.approx(single[f"max_{point}"], rel=1e-12)
-            np.testing.assert_allclose(table["order_amplitude"].sel(rpm=rpm, order=2.0).values,
-                                       state.order_amplitude(2.0), rtol=1e-12)
+@pytest.mark.parametrize(("design", "tolerance"), [("free_end", 0.0), ("roller_7", 1e-9), ("elastomer_1", 1e-9)])
+def test_sweep_matches_single_cases(project_config, make_case, design, tolerance):
+    """The sweep decomposes each design once: where the machine does not change with speed
+    each speed is bit for bit its own steady state; where it does (the roller's, the elastomer
+    ring's Ω² stiffness) the Woodbury update agrees with a fresh decomposition to rounding
+    (measured ≤ 1.8e-10 over the report's whole grid, docs/beyond-the-thesis.md)."""
+    speeds = [1500.0, 3000.0, 4210.0, 6000.0]
+    table = sweep(project_config, design, speeds, max_order=6)
+    for rpm in speeds:
+        state = steady_state(make_case(design, rpm, "corrected"))
+        single = state.statistics()
+        for point in (10, 19):
+            for stat in ("sum", "max"):
+                got = table[stat].sel(rpm=rpm, point=point).item()
+                assert abs(got / single[f"{stat}_{point}"] - 1) <= tolerance
+        np.testing.assert_allclose(table["order_amplitude"].sel(rpm=rpm, order=2.0).values,
+                                   state.order_amplitude(2.0), rtol=max(tolerance, 1e-300), atol=0)
+
+
+@pytest.mark.parametrize("design", ["roller_1", "elastomer_2"])
+def test_speed_update_solves_the_harmonic_equations(make_case, design):
+    """The Woodbury update from one speed's eigendecomposition to another speed against the
+    direct solve of (−ω²M + iωC + K(Ω))Q = BF at that speed, at ω = 0, in band, at the updated
+    machine's first resonance and far above (1e-9, as the modal superposition itself); negative
+    control: without the update (the reference machine) the response is off."""
+    family = speed_family(make_case(design, 1500, "corrected"))
+    solver = FamilySolver(family, np.arange(family.model.n_dof))
+    for rpm in (2750.0, 6000.0):
+        model = family.at(rpm)
+        omega = np.array([0.0, 2 * np.pi * 375.0, modes(model).eigenvalues[0].imag, 2 * np.pi * 40e3])
+        forces = np.random.default_rng(3).standard_normal((4, omega.size)) * (1 - 2j)
+        loads = np.vstack([forces, np.zeros((1, omega.size))])
+        got = solver.modal_response(rpm, omega, solver.modal_loads(loads))
+        unchanged = solver.modal_response(family.rpm, omega, solver.modal_loads(loads))
+        gaps = []
+        for column, w in enumerate(omega):
+            dynamic = -w * w * np.diag(model.mass) + 1j * w * model.damping + model.stiffness
+            expected = np.linalg.solve(dynamic, model.piston_load @ forces[:, column])
+            np.testing.assert_allclose(got[:, column], expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
+            gaps.append(np.abs(unchanged[:, column] - expected).max() / np.abs(expected).max())
+        assert max(gaps) > 1e-3
 
 
 def test_bad_cases_are_refused_naming_the_setting(project_config, make_case):

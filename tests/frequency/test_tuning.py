@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from thesis_repro.frequency.steady_state import sweep
-from thesis_repro.frequency.tuning import band_energy, speed_grid, tune, verify, with_parameters
+from thesis_repro.frequency.tuning import band_energy, band_sums, speed_grid, tune, verify, with_parameters
 
 
 def test_objective_is_the_mean_band_sum_at_point_19(project_config):
@@ -14,6 +14,15 @@ def test_objective_is_the_mean_band_sum_at_point_19(project_config):
     table = sweep(with_parameters(project_config, "flywheel_1", {"ODF": 6.0}), "flywheel_1", rpms, max_order=1)
     assert band_energy(project_config, "flywheel_1", rpms, {"ODF": 6.0}) == pytest.approx(
         float(table["sum"].sel(point=19).mean()), rel=1e-12)
+
+
+@pytest.mark.parametrize("design", ["flywheel_1", "roller_7"])
+def test_band_sums_are_the_sweep_sums(project_config, design):
+    """The batched objective is the sweep's band sum at each speed, bit for bit (the same
+    machines and modal sums, without the order amplitudes and the Dataset)."""
+    rpms = speed_grid((1500.0, 6000.0), 4)
+    table = sweep(project_config, design, rpms, points=(19,), max_order=0.5)
+    assert np.array_equal(band_sums(project_config, design, rpms), table["sum"].sel(point=19).values)
 
 
 def test_tuning_improves_the_objective_inside_the_bounds(project_config):

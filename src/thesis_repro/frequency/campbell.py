@@ -20,8 +20,8 @@ import scipy.optimize
 import xarray as xr
 
 from thesis_repro.config.case import case_config, check_design
-from thesis_repro.frequency.linear import linear_model
-from thesis_repro.frequency.modal import modes
+from thesis_repro.frequency.linear import models_by_speed
+from thesis_repro.frequency.modal import damped_frequencies_hz, modes
 
 #: The fidelity whose machine the linear model describes.
 LINEAR_FIDELITY = "corrected"
@@ -59,8 +59,38 @@ def _speed_grid(rpms) -> np.ndarray:
     return grid
 
 
-def _modes_at(config: dict, design: str, rpm: float):
-    return modes(linear_model(case_config(config, design, float(rpm), LINEAR_FIDELITY)))
+class ModesBySpeed:
+    """The modes of one design at any speed, from one linear model
+    (:func:`~thesis_repro.frequency.linear.models_by_speed`: the speed-dependent stiffness entry
+    updated per speed). A machine that does not change with speed is decomposed once for all
+    speeds; a speed-dependent one once per speed asked."""
+
+    def __init__(self, config: dict, design: str, rpms):
+        grid = np.asarray(rpms, dtype=np.float64)
+        self._model_at = models_by_speed(case_config(config, design, float(grid[0]), LINEAR_FIDELITY), float(grid[-1]))
+        self._last = (None, None, None)  # (model, modes, damped frequencies) of the last model asked
+
+    def _entry(self, rpm: float):
+        model = self._model_at(float(rpm))
+        if self._last[0] is not model:
+            self._last = (model, None, None)
+        return model
+
+    def modes(self, rpm: float):
+        """:func:`~thesis_repro.frequency.modal.modes` at ``rpm`` [rev/min]."""
+        model = self._entry(rpm)
+        if self._last[1] is None:
+            self._last = (model, modes(model), self._last[2])
+        return self._last[1]
+
+    def frequencies_hz(self, rpm: float) -> np.ndarray:
+        """The damped natural frequencies [Hz] at ``rpm`` [rev/min], increasing (the modes'
+        ``frequency_hz``, from the eigenvalues alone: :func:`~thesis_repro.frequency.modal.damped_frequencies_hz`)."""
+        model = self._entry(rpm)
+        if self._last[2] is None:
+            found = self._last[1].frequency_hz if self._last[1] is not None else damped_frequencies_hz(model)
+            self._last = (model, self._last[1], found)
+        return self._last[2]
 
 
 def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> xr.Dataset:
@@ -86,8 +116,9 @@ def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> 
         raise ValueError(f"orders: need a 1-D list of positive engine orders, got {orders!r}")
     frequency = np.full((grid.size, n_modes), np.nan)
     damping = np.full((grid.size, n_modes), np.nan)
+    by_speed = ModesBySpeed(config, design, grid)
     for i, rpm in enumerate(grid):
-        found = _modes_at(config, design, rpm)
+        found = by_speed.modes(rpm)
         count = min(n_modes, found.frequency_hz.size)
         frequency[i, :count] = found.frequency_hz[:count]
         damping[i, :count] = found.damping_ratio[:count]
@@ -104,36 +135,51 @@ def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> 
     )
 
 
+def critical_grid(rpm_range, grid_step: float = 50.0) -> np.ndarray:
+    """The speeds [rev/min] on which :func:`critical_speeds` brackets the crossings: every
+    ``grid_step`` rev/min from rpm_range[0], and rpm_range[1]."""
+    low, high = (float(v) for v in rpm_range)
+    if not 0 < low < high:
+        raise ValueError(f"rpm_range: need 0 < low < high [rev/min], got {rpm_range!r}")
+    if not grid_step > 0:
+        raise ValueError(f"grid_step: must be > 0 rev/min, got {grid_step!r}")
+    return np.unique(np.append(np.arange(low, high, grid_step), high))
+
+
 def critical_speeds(config: dict, design: str, rpm_range=(1500.0, 6000.0), orders=None, n_modes: int = 6,
-                    grid_step: float = 50.0) -> list[CriticalSpeed]:
+                    grid_step: float = 50.0, table: xr.Dataset | None = None) -> list[CriticalSpeed]:
     """Every crossing o · rpm / 60 = f_m(rpm) inside ``rpm_range`` [rev/min].
 
     The crossings are bracketed on a grid of ``grid_step`` rev/min and solved with Brent's
     method on the model itself (exact for speed-independent frequencies: rpm = 60 f_m / o).
     Modes are numbered by damped frequency at each speed; where an overdamped motion turns
     oscillating (a roller at high speed) the numbering jumps, which is not a crossing and is
-    skipped.    ``orders`` default to the half orders up to 550 Hz at the top speed. Sorted by rpm.
+    skipped. ``orders`` default to the half orders up to 550 Hz at the top speed. ``table``: the
+    :func:`campbell` table of ``design`` on that grid with those orders and ``n_modes``, if
+    already computed (it is then not computed again). Sorted by rpm.
     """
     low, high = (float(v) for v in rpm_range)
-    if not 0 < low < high:
-        raise ValueError(f"rpm_range: need 0 < low < high [rev/min], got {rpm_range!r}")
-    if not grid_step > 0:
-        raise ValueError(f"grid_step: must be > 0 rev/min, got {grid_step!r}")
-    grid = np.unique(np.append(np.arange(low, high, grid_step), high))
-    table = campbell(config, design, grid, n_modes=n_modes, orders=orders)
+    grid = critical_grid(rpm_range, grid_step)
+    if table is None:
+        table = campbell(config, design, grid, n_modes=n_modes, orders=orders)
+    elif not (np.array_equal(table["rpm"].values, grid) and table["mode"].size == n_modes
+              and (orders is None or np.array_equal(table["order"].values, orders))):
+        raise ValueError(f"table: a Campbell table on the grid {low:g}-{high:g} step {grid_step:g} rev/min with "
+                         f"{n_modes} modes and the given orders is needed")
+    by_speed = ModesBySpeed(config, design, grid)
     found = []
     for order in table["order"].values:
         for mode in table["mode"].values:
             gap = table["frequency_hz"].sel(mode=mode).values - order * grid / 60.0
 
             def residual(rpm, mode=mode, order=order):
-                return _modes_at(config, design, rpm).frequency_hz[mode - 1] - order * rpm / 60.0
+                return by_speed.frequencies_hz(rpm)[mode - 1] - order * rpm / 60.0
 
             roots = [grid[i] for i in np.flatnonzero(gap == 0)]
             roots += [scipy.optimize.brentq(residual, grid[i], grid[i + 1], xtol=1e-9)
                       for i in np.flatnonzero(gap[:-1] * gap[1:] < 0)]  # NaN (missing mode) never brackets
             for rpm in roots:
-                at = _modes_at(config, design, rpm)
+                at = by_speed.modes(rpm)
                 if abs(at.frequency_hz[mode - 1] - order * rpm / 60.0) > 1e-6 * order * rpm / 60.0:
                     continue  # a jump of the numbering (an overdamped motion turned oscillating), no crossing
                 found.append(CriticalSpeed(order=float(order), mode=int(mode), rpm=float(rpm),

@@ -27,7 +27,7 @@ kernel equals the RK4 step of M⁻¹(−K q − C u) to round-off, for every des
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -124,6 +124,104 @@ def linear_model(case: dict) -> LinearModel:
     names = tuple(f"y{p + 1}" for p in range(n)) + tuple(f"theta{p + 1}" for p in range(n)) \
         + tuple(assembly.extra_dof_names)
     return from_kernel_inputs(inputs, names)
+
+
+@dataclass(frozen=True)
+class SpeedFamily:
+    """The linear models of one design at every speed: K(Ω) = K_0 + Σ_i k_i Ω² e_{a_i} e_{a_i}ᵀ.
+
+    The speed Ω = 2π rpm / 60 [rad/s] enters the linear model only through the centrifugal
+    couplings (``COUPLING_CENTRIFUGAL``: the roller's and the elastomer ring's torque −k Ω² θ_a);
+    everything else (M, C, B, f, the rest of K) is the same at every speed.
+
+    Attributes:
+        model: the linear model at ``rpm``.
+        rpm: the speed of ``model`` [rev/min].
+        dofs: (n_centrifugal,) DOF a_i of each centrifugal coupling.
+        coefficients: (n_centrifugal,) k_i [lbf·s²·in] (torque per rad per (rad/s)²).
+        static_stiffness: K_0, the stiffness without the centrifugal entries (lbf/in, lbf·in/rad, …).
+    """
+
+    model: LinearModel
+    rpm: float
+    dofs: np.ndarray
+    coefficients: np.ndarray
+    static_stiffness: np.ndarray
+
+    @property
+    def speed_dependent(self) -> bool:
+        """Whether the model changes with the speed (a centrifugal coupling with k ≠ 0)."""
+        return bool(np.any(self.coefficients != 0))
+
+    def stiffness(self, rpm: float) -> np.ndarray:
+        """K(Ω) at ``rpm`` [rev/min]: K_0 with k_i Ω² added on the diagonal entries (a_i, a_i),
+        Ω² computed as the absorbers compute it (``rpm * 2 * pi / 60``, squared)."""
+        stiffness = self.static_stiffness.copy()
+        np.add.at(stiffness, (self.dofs, self.dofs), self.coefficients * centrifugal_speed_squared(rpm))
+        return stiffness
+
+    def at(self, rpm: float) -> LinearModel:
+        """The linear model at ``rpm`` [rev/min] (``rpm`` itself: the model it was built from)."""
+        if float(rpm) == self.rpm:
+            return self.model
+        return replace(self.model, stiffness=self.stiffness(rpm))
+
+
+def centrifugal_speed_squared(rpm) -> np.ndarray:
+    """Ω² [1/s²] of the centrifugal couplings at ``rpm`` [rev/min], rounded as the absorber
+    types compute it (Ω = rpm · 2 · π / 60 in float64, then Ω · Ω)."""
+    omega = np.asarray(rpm, dtype=np.float64) * 2 * np.pi / 60
+    return omega * omega
+
+
+def speed_family(case: dict) -> SpeedFamily:
+    """The :class:`SpeedFamily` of ``case``'s design and fidelity, built from ``case`` (one
+    assembly of the kernel's inputs), for re-use at every speed of a sweep.
+
+    ``family.at(rpm).stiffness`` is the stiffness :func:`linear_model` builds at ``rpm``;
+    :func:`check_speed_family` compares it bit for bit at a second speed (the sweeps call it),
+    and ``tests/frequency/test_linear.py`` checks it for every shipped design.
+    Raises ``ValueError`` as :func:`linear_model`.
+    """
+    check_linear_case(case)
+    inputs, assembly = kernel_inputs(case)
+    n = assembly.chain.n_points
+    names = tuple(f"y{p + 1}" for p in range(n)) + tuple(f"theta{p + 1}" for p in range(n)) \
+        + tuple(assembly.extra_dof_names)
+    model = from_kernel_inputs(inputs, names)
+    couplings = np.asarray(inputs.couplings).reshape(-1, 4)
+    centrifugal = np.flatnonzero(couplings[:, 0] == COUPLING_CENTRIFUGAL)
+    coef = np.asarray(inputs.coef, dtype=np.float64).reshape(-1, 4)
+    static = from_kernel_inputs(inputs._replace(couplings=np.delete(couplings, centrifugal, axis=0),
+                                                coef=np.delete(coef, centrifugal, axis=0)), names).stiffness
+    return SpeedFamily(model=model, rpm=float(case["rpm"]), dofs=couplings[centrifugal, 1].astype(np.int64),
+                       coefficients=coef[centrifugal, 0].copy(), static_stiffness=static)
+
+
+def check_speed_family(family: SpeedFamily, case: dict, rpm: float) -> bool:
+    """Whether ``family`` gives at ``rpm`` [rev/min] exactly the model :func:`linear_model`
+    builds for ``case`` at that speed (every array bit for bit): false for an absorber type
+    whose speed enters other than through its centrifugal couplings, or rounds Ω² otherwise."""
+    expected = linear_model({**case, "rpm": float(rpm)})
+    got = family.at(rpm)
+    return got.force_parameters == expected.force_parameters and all(
+        np.array_equal(getattr(got, name), getattr(expected, name))
+        for name in ("mass", "damping", "stiffness", "piston_load", "piston_phases", "constant_load"))
+
+
+def models_by_speed(case: dict, check_rpm: float):
+    """A function rpm [rev/min] → the linear model of ``case``'s design at that speed, built once.
+
+    The :class:`SpeedFamily` of ``case`` if it reproduces :func:`linear_model` at ``check_rpm``
+    bit for bit (:func:`check_speed_family`: every shipped design), otherwise a fresh
+    :func:`linear_model` at each speed. Raises ``ValueError`` as :func:`linear_model`.
+    """
+    family = speed_family(case)
+    if not family.speed_dependent:
+        return lambda rpm: family.model
+    if check_speed_family(family, case, check_rpm):
+        return family.at
+    return lambda rpm: linear_model({**case, "rpm": float(rpm)})
 
 
 def from_kernel_inputs(inputs: KernelInputs, dof_names: tuple[str, ...]) -> LinearModel:

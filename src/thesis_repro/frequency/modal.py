@@ -90,13 +90,27 @@ def eigensystem(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     return eigenvalues, vectors
 
 
+def _oscillating(eigenvalues: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The real eigenvalues (mask) and the indices of the oscillating ones with Im λ > 0, in
+    increasing Im λ."""
+    real = np.abs(eigenvalues.imag) <= REAL_EIGENVALUE_TOLERANCE * np.abs(eigenvalues)
+    oscillating = np.flatnonzero(~real & (eigenvalues.imag > 0))
+    return real, oscillating[np.argsort(eigenvalues[oscillating].imag)]
+
+
+def damped_frequencies_hz(model: LinearModel) -> np.ndarray:
+    """``modes(model).frequency_hz`` [Hz] from the eigenvalues alone (no eigenvectors: about
+    two thirds of the cost; LAPACK's eigenvalues are the same with or without the vectors,
+    ``tests/frequency/test_modal.py``). No rigid-body check: for root finding on a model
+    :func:`modes` has accepted at a nearby speed."""
+    eigenvalues = scipy.linalg.eigvals(state_matrix(model))
+    return eigenvalues[_oscillating(eigenvalues)[1]].imag / (2 * np.pi)
+
+
 def modes(model: LinearModel) -> Modes:
     """Damped natural frequencies [Hz], damping ratios and mode shapes of ``model``."""
     eigenvalues, vectors = eigensystem(model)
-    magnitude = np.abs(eigenvalues)
-    real = np.abs(eigenvalues.imag) <= REAL_EIGENVALUE_TOLERANCE * magnitude
-    oscillating = np.flatnonzero(~real & (eigenvalues.imag > 0))
-    oscillating = oscillating[np.argsort(eigenvalues[oscillating].imag)]
+    real, oscillating = _oscillating(eigenvalues)
     lam = eigenvalues[oscillating]
     shapes = vectors[: model.n_dof, oscillating]
     largest = shapes[np.argmax(np.abs(shapes), axis=0), np.arange(shapes.shape[1])]

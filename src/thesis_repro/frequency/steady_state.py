@@ -33,7 +33,13 @@ from scipy.signal import CZT
 
 from thesis_repro.config.case import case_config, check_design
 from thesis_repro.frequency.force_series import MAX_HARMONICS, force_series
-from thesis_repro.frequency.linear import LinearModel, linear_model
+from thesis_repro.frequency.linear import (
+    LinearModel,
+    centrifugal_speed_squared,
+    check_speed_family,
+    linear_model,
+    speed_family,
+)
 from thesis_repro.frequency.modal import eigensystem
 from thesis_repro.solver.inputs import window_steps
 from thesis_repro.spectral import THESIS_POINTS, band_statistics
@@ -55,7 +61,10 @@ class HarmonicSolver:
     products through a multi-threaded BLAS are slow on a busy two-core machine).
     """
 
-    def __init__(self, model: LinearModel, output_dofs):
+    def __init__(self, model: LinearModel, output_dofs, update_dofs=()):
+        """``output_dofs``: DOF indices of the response rows; ``update_dofs``: DOFs a whose unit
+        rate column e_{n+a} of the state (the input of a stiffness change on a, see
+        :class:`FamilySolver`) gets modal inputs too (:meth:`update_response`)."""
         dofs = np.asarray(output_dofs, dtype=np.int64)
         if dofs.ndim != 1 or dofs.size == 0 or dofs.min() < 0 or dofs.max() >= model.n_dof:
             raise ValueError(f"output_dofs: need DOF indices in [0, {model.n_dof - 1}], got {output_dofs!r}")
@@ -67,6 +76,23 @@ class HarmonicSolver:
                            np.column_stack([model.piston_load, model.constant_load]) / model.mass[:, None]])
         self._modal_inputs = np.ascontiguousarray(np.linalg.solve(vectors, rates))  # V⁻¹ [0; M⁻¹ (B | f)]
         self._outputs = np.ascontiguousarray(vectors[dofs])
+        update = np.asarray(update_dofs, dtype=np.int64)
+        columns = np.zeros((2 * n, update.size))
+        columns[n + update, np.arange(update.size)] = 1.0
+        self._update_inputs = (np.linalg.solve(vectors, columns).T if update.size
+                               else np.zeros((0, 2 * n))).astype(np.complex128)
+
+    def update_response(self, omega, modal_loads) -> tuple[np.ndarray, np.ndarray]:
+        """The response of :meth:`modal_response` (n_out, n_freq) and R_0 e_{n+a} at the output
+        DOFs for each update DOF a (n_update, n_out, n_freq) [in or rad per unit load], at the
+        angular frequencies ``omega`` [rad/s], in one pass over the poles (:func:`_update_response`)."""
+        omega = np.ascontiguousarray(omega, dtype=np.float64)
+        modal_loads = np.ascontiguousarray(modal_loads, dtype=np.complex128)
+        if modal_loads.shape[0] != self.eigenvalues.shape[0] or modal_loads.shape[1] < omega.shape[0]:
+            raise ValueError(f"modal_loads: need ({self.eigenvalues.shape[0]}, >= {omega.shape[0]}), "
+                             f"got {modal_loads.shape}")
+        return _update_response(self._outputs, modal_loads, np.ascontiguousarray(self._update_inputs),
+                                self.eigenvalues, omega)
 
     def modal_loads(self, loads) -> np.ndarray:
         """G (n_modes, n_freq) [1/s per unit of Q] of ``loads`` (n_pistons + 1, n_freq): the
@@ -143,6 +169,31 @@ def _modal_response(outputs, modal_loads, eigenvalues, omega):
         for o in range(n_out):
             _add_product(result[o], outputs[o, j], amplitude)
     return result
+
+
+@njit(cache=True, error_model="numpy")
+def _update_response(outputs, modal_loads, update_inputs, eigenvalues, omega):
+    """Σ_j outputs[o, j] modal_loads[j, f] / (i ω_f − λ_j), (n_out, n_freq), and
+    Σ_j outputs[o, j] update_inputs[u, j] / (i ω_f − λ_j), (n_update, n_out, n_freq), with one
+    division per pole and frequency (1/(iω − λ) times the loads: rounding differs from
+    :func:`_modal_response`'s division of the loads)."""
+    n_out, n_modes = outputs.shape
+    n_update = update_inputs.shape[0]
+    n_freq = omega.shape[0]
+    response = np.zeros((n_out, n_freq), dtype=np.complex128)
+    update = np.zeros((n_update, n_out, n_freq), dtype=np.complex128)
+    ones = np.ones(n_freq, dtype=np.complex128)
+    pole = np.empty(n_freq, dtype=np.complex128)
+    amplitude = np.empty(n_freq, dtype=np.complex128)
+    for j in range(n_modes):
+        _divide_by_pole(pole, ones, omega, eigenvalues[j])
+        for f in range(n_freq):
+            amplitude[f] = modal_loads[j, f] * pole[f]
+        for o in range(n_out):
+            _add_product(response[o], outputs[o, j], amplitude)
+            for u in range(n_update):
+                _add_product(update[u, o], outputs[o, j] * update_inputs[u, j], pole)
+    return response, update
 
 
 @dataclass(frozen=True)
@@ -234,17 +285,19 @@ def harmonic_loads(model: LinearModel, count: int) -> np.ndarray:
     return np.vstack([forces, (k == 0)[None, :]])
 
 
-def _harmonics(solver: HarmonicSolver, modal_loads: np.ndarray, rpm: float, count: int):
-    """Q_k (count + 1, n_out) [in or rad] and ω_k = k Ω / 2 [rad/s] at ``rpm`` [rev/min]."""
+def _harmonics(response, modal_loads: np.ndarray, rpm: float, count: int):
+    """Q_k (count + 1, n_out) [in or rad] and ω_k = k Ω / 2 [rad/s] at ``rpm`` [rev/min];
+    ``response(rpm, omega, modal_loads)`` is the machine's modal response (:func:`_machines`)."""
     omega = np.arange(count + 1) * (np.pi * rpm / 60.0)
-    return solver.modal_response(omega, modal_loads).T, omega
+    return response(rpm, omega, modal_loads).T, omega
 
 
-@lru_cache(maxsize=64)
+@lru_cache(maxsize=512)
 def _chirp_transform(n_coefficients: int, n_samples: int, ratio: np.complex128) -> CZT:
     """The chirp z-transform of ``n_coefficients`` to ``n_samples`` points on the ratio
     ``ratio``; its set-up (chirp and its FFT) is most of its cost and is reused while the
-    speed repeats (every evaluation of a tuning objective has the same speeds)."""
+    speed repeats (every evaluation of a tuning objective has the same speeds, every design of
+    the workflow's sweeps the same 451: about 0.3 MB each, 512 of them ≤ 150 MB)."""
     return CZT(n_coefficients, m=n_samples, w=ratio, a=1.0)
 
 
@@ -265,12 +318,13 @@ def synthesise(harmonics, omega_1: float, t0: float, step: float, n_samples: int
     return _chirp_transform(harmonics.shape[0], int(n_samples), ratio)(coefficients).real.T
 
 
-def _steady_state(solver: HarmonicSolver, modal_loads: np.ndarray, case: dict, points,
+def _steady_state(response, modal_loads: np.ndarray, case: dict, points,
                   max_frequency_hz: float) -> SteadyState:
-    """The steady state of ``case`` from the solver of its machine and the modal loads of at
-    least its harmonics (:meth:`HarmonicSolver.modal_loads` of :func:`harmonic_loads`)."""
+    """The steady state of ``case`` from the modal response of its machine (``response(rpm,
+    omega, modal_loads)``) and the modal loads of at least its harmonics
+    (:meth:`HarmonicSolver.modal_loads` of :func:`harmonic_loads`)."""
     rpm = float(case["rpm"])
-    harmonics, omega = _harmonics(solver, modal_loads, rpm, harmonic_count(rpm, max_frequency_hz))
+    harmonics, omega = _harmonics(response, modal_loads, rpm, harmonic_count(rpm, max_frequency_hz))
     times = window_times(case)
     step = case["solver"]["sample_every"] * case["solver"]["dt"]
     displacement = synthesise(harmonics, omega[1] if omega.size > 1 else 0.0, times[0], step, times.size)
@@ -290,14 +344,8 @@ def steady_state(case: dict, points=THESIS_POINTS, max_frequency_hz: float = DEF
     points, dofs = _point_dofs(points, model.n_points)
     count = harmonic_count(float(case["rpm"]), max_frequency_hz)
     solver = HarmonicSolver(model, dofs)
-    return _steady_state(solver, solver.modal_loads(harmonic_loads(model, count)), case, points, max_frequency_hz)
-
-
-def _same_machine(a: LinearModel, b: LinearModel) -> bool:
-    return a.force_parameters == b.force_parameters and all(
-        np.array_equal(x, y) for x, y in ((a.mass, b.mass), (a.stiffness, b.stiffness), (a.damping, b.damping),
-                                          (a.piston_load, b.piston_load), (a.piston_phases, b.piston_phases),
-                                          (a.constant_load, b.constant_load)))
+    return _steady_state(lambda rpm, omega, modal: solver.modal_response(omega, modal),
+                         solver.modal_loads(harmonic_loads(model, count)), case, points, max_frequency_hz)
 
 
 def _at_speed(case: dict, rpm: float) -> dict:
@@ -306,25 +354,112 @@ def _at_speed(case: dict, rpm: float) -> dict:
     return {**case, "rpm": float(rpm)}
 
 
-def _machines(case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
-    """Yield (solver, modal loads) for each speed of ``grid`` [rev/min].
+class FamilySolver:
+    """Harmonic responses of a :class:`~thesis_repro.frequency.linear.SpeedFamily` at any speed
+    from one eigendecomposition (that of the family's own model, at its speed Ω_0).
 
-    The speed enters the linear model only through the absorber (the roller's and the
-    elastomer ring's centrifugal stiffness ∝ Ω²). If the models at the lowest and the
-    highest speed are the same, one eigendecomposition and one set of modal loads (of
-    ``loads``, the harmonics of the lowest speed) serve every speed; otherwise each speed
-    gets its own.
+    At the speed Ω the state matrix is A(Ω) = A_0 + U D Vᵀ: U = the rate rows e_{n+a_i}, V =
+    the position columns e_{a_i} of the centrifugal DOFs a_i, D = diag(−k_i (Ω² − Ω_0²) / m_{a_i})
+    (:class:`~thesis_repro.frequency.linear.SpeedFamily`). With R_0 = (iω − A_0)⁻¹ the resolvent
+    of A(Ω) is, by the Woodbury identity (exact algebra, rank = number of centrifugal DOFs, 1
+    for every shipped design),
+
+        (iω − A(Ω))⁻¹ b = R_0 b + R_0 U D (I − Vᵀ R_0 U D)⁻¹ Vᵀ R_0 b,
+
+    and every R_0 product is a modal sum of :class:`HarmonicSolver` (the centrifugal DOFs
+    added to its outputs, U as extra modal inputs). So a sweep costs one eigendecomposition
+    and one set of modal loads per design instead of one per speed. The results agree with a
+    fresh eigendecomposition at each speed to rounding (``tests/frequency/test_steady_state.py``;
+    measured on every shipped design over the report's grid: docs/beyond-the-thesis.md).
     """
-    lowest, highest = (linear_model(_at_speed(case, rpm)) for rpm in (grid.min(), grid.max()))
-    if _same_machine(lowest, highest):
-        solver = HarmonicSolver(lowest, dofs)
+
+    def __init__(self, family, output_dofs):
+        self.family = family
+        dofs = np.asarray(output_dofs, dtype=np.int64)
+        self.n_out = dofs.size
+        self.reference = HarmonicSolver(family.model, np.concatenate([dofs, family.dofs]),
+                                        update_dofs=family.dofs)
+        self._omega_0_squared = centrifugal_speed_squared(family.rpm)
+
+    def modal_loads(self, loads) -> np.ndarray:
+        """The modal loads of ``loads`` (as :meth:`HarmonicSolver.modal_loads`), valid at every speed."""
+        return self.reference.modal_loads(loads)
+
+    def modal_response(self, rpm: float, omega, modal_loads) -> np.ndarray:
+        """Complex amplitudes Q [in or rad] (n_out, n_freq) of the machine at ``rpm`` [rev/min]
+        for ``modal_loads`` (n_modes, ≥ n_freq) at the angular frequencies ``omega`` [rad/s]."""
+        family, n_out = self.family, self.n_out
+        shift = -family.coefficients * (centrifugal_speed_squared(rpm) - self._omega_0_squared) \
+            / family.model.mass[family.dofs]
+        response, update = self.reference.update_response(omega, modal_loads)  # R_0 b; R_0 U (r, n_out + r, f)
+        if not np.any(shift):
+            return response[:n_out]
+        rank = family.dofs.size
+        coupled = np.transpose(update[:, n_out:, :], (2, 1, 0)) * shift[None, None, :]  # Vᵀ R_0 U D, (f, i, j)
+        system = np.eye(rank)[None] - coupled                        # I − Vᵀ R_0 U D
+        if rank == 1:  # a division (the batched solve of 1 x 1 systems costs more than the modal sums)
+            factor = response[n_out:].T / system[:, :, 0]            # (f, r)
+        else:
+            factor = np.linalg.solve(system, response[n_out:].T[:, :, None])[:, :, 0]
+        return response[:n_out] + np.einsum("rof,fr->of", update[:, :n_out, :], factor * shift[None, :])
+
+
+def _machines(case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
+    """Yield (modal response at a speed: (rpm, omega, modal loads) -> Q, modal loads) for each
+    speed of ``grid`` [rev/min].
+
+    The speed enters the linear model only through the absorber's centrifugal couplings (the
+    roller's and the elastomer ring's stiffness ∝ Ω², :func:`~thesis_repro.frequency.linear.speed_family`).
+    A machine that does not change with speed has one eigendecomposition and one set of modal
+    loads (of ``loads``, the harmonics of the lowest speed) for every speed; a speed-dependent one
+    too, through the Woodbury update of :class:`FamilySolver`, once :func:`check_speed_family`
+    has confirmed that the family reproduces the linear model at the top speed bit for bit.
+    Otherwise (an absorber type whose speed enters elsewhere) each speed gets its own.
+    """
+    family = speed_family(case)
+    if not family.speed_dependent:
+        solver = HarmonicSolver(family.model, dofs)
         modal_loads = solver.modal_loads(loads)
         for _ in grid:
-            yield solver, modal_loads
+            yield (lambda rpm, omega, modal, solver=solver: solver.modal_response(omega, modal)), modal_loads
+        return
+    if check_speed_family(family, case, float(grid.max())):
+        solver = FamilySolver(family, dofs)
+        modal_loads = solver.modal_loads(loads)
+        for _ in grid:
+            yield solver.modal_response, modal_loads
         return
     for rpm in grid:
         solver = HarmonicSolver(linear_model(_at_speed(case, rpm)), dofs)
-        yield solver, solver.modal_loads(loads[:, : harmonic_count(float(rpm), max_frequency_hz) + 1])
+        yield ((lambda rpm, omega, modal, solver=solver: solver.modal_response(omega, modal)),
+               solver.modal_loads(loads[:, : harmonic_count(float(rpm), max_frequency_hz) + 1]))
+
+
+def speed_array(rpms) -> np.ndarray:
+    """``rpms`` as a 1-D float64 array of positive speeds [rev/min]; ``ValueError`` otherwise."""
+    grid = np.asarray(rpms, dtype=np.float64)
+    if grid.ndim != 1 or grid.size == 0 or not np.all(grid > 0):
+        raise ValueError(f"rpms: need a 1-D array of positive speeds [rev/min], got {rpms!r}")
+    return grid
+
+
+def responses(case: dict, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ):
+    """Yield the :class:`SteadyState` of ``case``'s design at each speed of ``rpms`` [rev/min], in order.
+
+    The batched form of :func:`steady_state`: ``case`` (corrected fidelity, at any speed of the
+    design) is checked once, the linear model is built and decomposed once
+    (:func:`_machines`), and each speed costs one compiled modal sum over its harmonics and one
+    chirp z-transform. Raises ``ValueError`` as :func:`steady_state`.
+    """
+    check_steady_case(case)
+    grid = speed_array(rpms)
+    case = _at_speed(case, float(grid.min()))
+    model = linear_model(case)
+    point_numbers, dofs = _point_dofs(points, model.n_points)
+    loads = harmonic_loads(model, harmonic_count(float(grid.min()), max_frequency_hz))
+    for rpm, (response, modal_loads) in zip(grid, _machines(case, grid, dofs, loads, max_frequency_hz),
+                                            strict=True):
+        yield _steady_state(response, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
 
 
 def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ,
@@ -339,9 +474,7 @@ def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_h
     the half orders 0.5 … ``max_order`` (a waterfall / order-tracking plot).
     """
     check_design(config, design)
-    grid = np.asarray(rpms, dtype=np.float64)
-    if grid.ndim != 1 or grid.size == 0 or not np.all(grid > 0):
-        raise ValueError(f"rpms: need a 1-D array of positive speeds [rev/min], got {rpms!r}")
+    grid = speed_array(rpms)
     orders = 0.5 * np.arange(1, int(np.floor(2 * max_order)) + 1)
     if orders.size == 0:
         raise ValueError(f"max_order: must be >= 0.5, got {max_order!r}")
@@ -351,14 +484,10 @@ def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_h
         if 2 * orders[-1] > harmonic_count(float(rpm), max_frequency_hz):
             raise ValueError(f"max_order: order {orders[-1]:g} lies above max_frequency_hz = "
                              f"{max_frequency_hz:g} Hz at {rpm:g} rev/min")
-    model = linear_model(case)
-    point_numbers, dofs = _point_dofs(points, model.n_points)
-    loads = harmonic_loads(model, harmonic_count(float(grid.min()), max_frequency_hz))
+    point_numbers = tuple(int(p) for p in points)
     statistics = {"sum": np.empty((grid.size, len(points))), "max": np.empty((grid.size, len(points)))}
     amplitude = np.empty((grid.size, orders.size, len(points)))
-    machines = _machines(case, grid, dofs, loads, max_frequency_hz)
-    for i, (rpm, (solver, modal_loads)) in enumerate(zip(grid, machines, strict=True)):
-        state = _steady_state(solver, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
+    for i, state in enumerate(responses(case, grid, points, max_frequency_hz)):
         stats = state.statistics()
         for column, point in enumerate(point_numbers):
             statistics["sum"][i, column] = stats[f"sum_{point}"]

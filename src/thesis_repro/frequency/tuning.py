@@ -7,7 +7,8 @@ over 150–550 Hz, corrected window), averaged over speeds in a chosen range,
 
     J(p) = mean_{rpm in range} sum_19(p, rpm)   [in],
 
-evaluated with the exact steady state (:func:`thesis_repro.frequency.steady_state.sweep`), and minimised
+evaluated with the exact steady state (:func:`band_sums`: one linear model per candidate, all speeds
+batched, the same numbers as :func:`thesis_repro.frequency.steady_state.sweep`), and minimised
 over some of a design's parameters inside given bounds (the envelope) with Powell's method
 (scipy.optimize, derivative-free: J has kinks where a resonance crosses a band edge).
 Parameters whose bounds span more than a decade are searched on a log scale. A candidate the
@@ -26,7 +27,13 @@ import scipy.optimize
 from thesis_repro.config.case import case_config, check_design
 from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
-from thesis_repro.frequency.steady_state import DEFAULT_MAX_FREQUENCY_HZ, steady_state, sweep
+from thesis_repro.frequency.steady_state import (
+    DEFAULT_MAX_FREQUENCY_HZ,
+    STEADY_FIDELITY,
+    responses,
+    speed_array,
+    steady_state,
+)
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.solver.simulate import divergence_error, simulate_many
 from thesis_repro.spectral import band_statistics
@@ -77,9 +84,19 @@ def band_energy(config: dict, design: str, rpms, parameters: dict | None = None,
                 max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> float:
     """J = mean over ``rpms`` [rev/min] of the band sum at ``point`` [in], for ``design`` with
     ``parameters`` replaced (corrected fidelity, exact steady state)."""
-    tuned = with_parameters(config, design, parameters or {})
-    table = sweep(tuned, design, rpms, points=(point,), max_frequency_hz=max_frequency_hz, max_order=0.5)
-    return float(table["sum"].sel(point=point).mean())
+    return float(np.mean(band_sums(config, design, rpms, parameters, point, max_frequency_hz)))
+
+
+def band_sums(config: dict, design: str, rpms, parameters: dict | None = None, point: int = 19,
+              max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> np.ndarray:
+    """The band sum at ``point`` [in] at each speed of ``rpms`` [rev/min] (1-D), for ``design``
+    with ``parameters`` replaced: the ``sum`` column of :func:`~thesis_repro.frequency.steady_state.sweep`
+    without its order amplitudes and its Dataset, all speeds from one linear model and one
+    eigendecomposition (:func:`~thesis_repro.frequency.steady_state.responses`)."""
+    grid = speed_array(rpms)
+    case = case_config(with_parameters(config, design, parameters or {}), design, float(grid.min()), STEADY_FIDELITY)
+    return np.array([band_statistics(state.displacement[:, 0]).sum
+                     for state in responses(case, grid, (point,), max_frequency_hz)])
 
 
 def _check_bounds(config: dict, design: str, bounds: dict) -> dict:

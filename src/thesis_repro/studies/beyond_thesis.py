@@ -25,10 +25,10 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import case_config, config_hash
-from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_speeds, engine_orders
+from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_grid, critical_speeds, engine_orders
 from thesis_repro.frequency.linear import linear_model
 from thesis_repro.frequency.modal import RigidBodyModeError, modes
-from thesis_repro.frequency.steady_state import steady_state, sweep
+from thesis_repro.frequency.steady_state import responses, sweep
 from thesis_repro.frequency.tuning import band_energy, tune, verify
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, read_rows
@@ -101,12 +101,15 @@ def campbell_dataset(config: dict, designs, rpms, n_modes: int) -> xr.Dataset:
     order), and the critical speeds along ``critical`` (design, order, mode, rpm, Hz, ζ)."""
     rpms = np.asarray(rpms, dtype=np.float64)
     orders = engine_orders(550.0, float(rpms[-1]))
+    speed_range = (float(rpms[0]), float(rpms[-1]))
     by_design, found, skipped = {}, [], []
     for design in _designs(config, designs):
         try:
             by_design[design] = campbell(config, design, rpms, n_modes=n_modes, orders=orders)
-            found += [(design, c) for c in critical_speeds(config, design, (float(rpms[0]), float(rpms[-1])),
-                                                           orders=orders, n_modes=n_modes)]
+            # the critical speeds bracket on their own 50 rev/min grid: the table above when it is that grid
+            same_grid = np.array_equal(critical_grid(speed_range), rpms)
+            found += [(design, c) for c in critical_speeds(config, design, speed_range, orders=orders, n_modes=n_modes,
+                                                           table=by_design[design] if same_grid else None)]
         except RigidBodyModeError as error:
             skipped.append(rigid_body_skip(design, error))
     if not by_design:
@@ -137,17 +140,21 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
     for design in _designs(config, designs):
         table_path = design_table_paths(Path(results_dir) / "tables" / LINEAR_FIDELITY, design)[0]
         table = read_rows(table_path) if table_path.is_file() else {}
+        checked = []
         for rpm in config["speeds_rpm"]:
             case = case_config(config, design, rpm, LINEAR_FIDELITY)  # the workflow's value: its hash
             row = table.get(run_file(LINEAR_FIDELITY, design, rpm))
-            if row is None or row["status"] != "ok" or row["config_hash"] != config_hash(case):
-                continue
-            try:
-                steady = steady_state(case, points=THESIS_POINTS).statistics()
-            except RigidBodyModeError as error:
-                skipped.append(rigid_body_skip(design, error))
-                break
-            rows.append((design, float(rpm), {k: row[k] for k in STATISTIC_FIELDS}, steady))
+            if row is not None and row["status"] == "ok" and row["config_hash"] == config_hash(case):
+                checked.append((case, row))
+        if not checked:
+            continue
+        try:  # every speed of the design from one linear model (steady_state.responses)
+            states = list(responses(checked[0][0], [case["rpm"] for case, _ in checked], points=THESIS_POINTS))
+        except RigidBodyModeError as error:
+            skipped.append(rigid_body_skip(design, error))
+            continue
+        rows += [(design, float(case["rpm"]), {k: row[k] for k in STATISTIC_FIELDS}, state.statistics())
+                 for (case, row), state in zip(checked, states, strict=True)]
     data = {"design": (("case",), np.array([r[0] for r in rows], dtype=object)),
             "rpm": (("case",), np.array([r[1] for r in rows]), {"units": "rev/min"})}
     for name in STATISTIC_FIELDS:
