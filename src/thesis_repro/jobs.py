@@ -169,14 +169,17 @@ def agreement_job(snakemake_config: dict, output: str, log_path: str) -> None:
     guarded_job(log_path, work)
 
 
-def sweep_job(snakemake_config: dict, design: str, output: str, log_path: str) -> None:
-    """The dense frequency-domain sweep of ``design``."""
+def sweep_job(snakemake_config: dict, designs, outputs, log_path: str) -> None:
+    """The dense frequency-domain sweep of each of ``designs`` to the matching path of
+    ``outputs``, in one process (its start-up and the chirp transforms of the common speed
+    grid shared by all designs)."""
 
     def work():
         config, settings = _configurations(snakemake_config)
-        dataset = sweep_dataset(config, design, settings.sweep_rpm, settings.sweep_max_order)
-        write_atomic(dataset, output)
-        logger.info("%s", dataset.attrs.get("skipped") or f"wrote {output}")
+        for design, output in zip(designs, outputs, strict=True):
+            dataset = sweep_dataset(config, design, settings.sweep_rpm, settings.sweep_max_order)
+            write_atomic(dataset, output)
+            logger.info("%s", dataset.attrs.get("skipped") or f"wrote {output}")
 
     guarded_job(log_path, work)
 

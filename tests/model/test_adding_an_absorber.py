@@ -95,5 +95,5 @@ def test_the_worked_example_runs_the_workflow_to_the_report(tmp_path_factory):
     section = page[page.index('id="section-designs-against-baseline"'):]
     assert "Tuned ring, 400 Hz" in section[:section.find('id="section-', 1)]
     assert "Skipped: design ring_loose: skipped by the frequency-domain analyses" in page
-    log = (directory / "results" / "logs" / "beyond" / "sweep" / "ring_loose.log").read_text()
+    log = (directory / "results" / "logs" / "beyond" / "sweep.log").read_text()  # one job sweeps every design
     assert "design ring_loose" in log and "ring_rotation" in log

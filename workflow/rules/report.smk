@@ -111,19 +111,23 @@ rule beyond_agreement:
         "../scripts/beyond_agreement.py"
 
 
+# one job for all designs: 451 speeds of one design take about a second, less than a process's
+# start-up, and the designs share the chirp transforms of the common speed grid
 rule beyond_sweep:
     input:
         REPORT_SETTINGS_FILE,
     output:
-        f"{RESULTS}/beyond/sweep/{{design}}.nc",
+        [f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]],
+    params:
+        designs=SETTINGS["designs"],
     threads: 1
-    resources:  # measured 646 MB, 15 s (the longest of 17) (results/benchmarks/, docs/cluster.md)
+    resources:  # measured 646 MB, 15 s for one design before they shared a job (results/benchmarks/, docs/cluster.md)
         mem_mb=1200,
         runtime=5,
     log:
-        f"{RESULTS}/logs/beyond/sweep/{{design}}.log",
+        f"{RESULTS}/logs/beyond/sweep.log",
     benchmark:
-        f"{RESULTS}/benchmarks/beyond_sweep/{{design}}.tsv"
+        f"{RESULTS}/benchmarks/beyond_sweep.tsv"
     script:
         "../scripts/beyond_sweep.py"
 
