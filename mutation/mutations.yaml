@@ -354,3 +354,15 @@
   replace: "candidates = [c for c in self.cells if c.relative is not None]"
   tests: [tests/workflow/test_roller_map.py::test_a_diverged_grid_design_cannot_win_a_range]
   why: a design that diverged at some speeds of a range could win it on the speeds it survived
+- id: speed-update-dropped
+  file: frequency/steady_state.py
+  find: '        if not np.any(shift):'
+  replace: '        if True:'
+  tests: [tests/frequency/test_steady_state.py, -k, speed_update]
+  why: a speed-dependent machine answered with the reference speed's response (no Woodbury update)
+- id: speed-family-omega-not-squared
+  file: frequency/linear.py
+  find: '    return omega * omega'
+  replace: '    return omega'
+  tests: [tests/frequency/test_linear.py, -k, speed_family_is_the_linear_model]
+  why: the centrifugal stiffness of the speed family at Ω instead of Ω²
