@@ -11,7 +11,7 @@ import pytest
 from helpers.beam import SPAN, first_mode_shape, second_moment_of_area, uniform_beam_case, zero_crossing_frequency
 from thesis_repro.frequency.campbell import campbell, critical_grid, critical_speeds, engine_orders
 from thesis_repro.frequency.linear import linear_model
-from thesis_repro.frequency.modal import damped_frequencies_hz, modes
+from thesis_repro.frequency.modal import damped_frequencies, modes
 from thesis_repro.solver.simulate import simulate
 
 DIAMETER = 2.25   # in
@@ -118,14 +118,17 @@ def test_campbell_names_a_bad_argument(project_config):
 
 @pytest.mark.parametrize("design", ["free_end", "roller_7", "elastomer_1"])
 def test_campbell_is_the_modes_at_each_speed(project_config, make_case, design):
-    """One linear model per design, its Ω² entry updated per speed: bit for bit the modes of
-    the model built at each speed; the eigenvalue-only frequencies of the root finding too."""
+    """One linear model per design, its Ω² entry updated per speed, eigenvalues without vectors:
+    bit for bit the modes of the model built at each speed."""
     speeds = [1500.0, 2750.0, 6000.0]
     table = campbell(project_config, design, speeds, n_modes=5)
     for i, rpm in enumerate(speeds):
         model = linear_model(make_case(design, rpm, "corrected"))
         assert np.array_equal(table["frequency_hz"].values[i], modes(model).frequency_hz[:5])
-        assert np.array_equal(damped_frequencies_hz(model), modes(model).frequency_hz)
+        frequency, damping = damped_frequencies(model)
+        assert np.array_equal(frequency, modes(model).frequency_hz)
+        assert np.array_equal(damping, modes(model).damping_ratio)
+        assert np.array_equal(table["damping_ratio"].values[i], modes(model).damping_ratio[:5])
 
 
 def test_critical_speeds_reuse_the_campbell_table(project_config):

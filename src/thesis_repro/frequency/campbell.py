@@ -21,7 +21,7 @@ import xarray as xr
 
 from thesis_repro.config.case import case_config, check_design
 from thesis_repro.frequency.linear import models_by_speed
-from thesis_repro.frequency.modal import damped_frequencies_hz, modes
+from thesis_repro.frequency.modal import damped_frequencies
 
 #: The fidelity whose machine the linear model describes.
 LINEAR_FIDELITY = "corrected"
@@ -60,37 +60,23 @@ def _speed_grid(rpms) -> np.ndarray:
 
 
 class ModesBySpeed:
-    """The modes of one design at any speed, from one linear model
-    (:func:`~thesis_repro.frequency.linear.models_by_speed`: the speed-dependent stiffness entry
-    updated per speed). A machine that does not change with speed is decomposed once for all
-    speeds; a speed-dependent one once per speed asked."""
+    """The damped frequencies and damping ratios of one design at any speed, from one linear
+    model (:func:`~thesis_repro.frequency.linear.models_by_speed`: the speed-dependent stiffness
+    entry updated per speed) and the eigenvalues alone (:func:`~thesis_repro.frequency.modal.damped_frequencies`).
+    A machine that does not change with speed is decomposed once for all speeds; a
+    speed-dependent one once per speed asked."""
 
     def __init__(self, config: dict, design: str, rpms):
         grid = np.asarray(rpms, dtype=np.float64)
         self._model_at = models_by_speed(case_config(config, design, float(grid[0]), LINEAR_FIDELITY), float(grid[-1]))
-        self._last = (None, None, None)  # (model, modes, damped frequencies) of the last model asked
+        self._last = (None, None)  # the last model asked and its (frequencies, damping ratios)
 
-    def _entry(self, rpm: float):
+    def at(self, rpm: float) -> tuple[np.ndarray, np.ndarray]:
+        """Damped natural frequencies [Hz] (increasing) and their damping ratios [-] at ``rpm`` [rev/min]."""
         model = self._model_at(float(rpm))
         if self._last[0] is not model:
-            self._last = (model, None, None)
-        return model
-
-    def modes(self, rpm: float):
-        """:func:`~thesis_repro.frequency.modal.modes` at ``rpm`` [rev/min]."""
-        model = self._entry(rpm)
-        if self._last[1] is None:
-            self._last = (model, modes(model), self._last[2])
+            self._last = (model, damped_frequencies(model))
         return self._last[1]
-
-    def frequencies_hz(self, rpm: float) -> np.ndarray:
-        """The damped natural frequencies [Hz] at ``rpm`` [rev/min], increasing (the modes'
-        ``frequency_hz``, from the eigenvalues alone: :func:`~thesis_repro.frequency.modal.damped_frequencies_hz`)."""
-        model = self._entry(rpm)
-        if self._last[2] is None:
-            found = self._last[1].frequency_hz if self._last[1] is not None else damped_frequencies_hz(model)
-            self._last = (model, self._last[1], found)
-        return self._last[2]
 
 
 def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> xr.Dataset:
@@ -118,10 +104,10 @@ def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> 
     damping = np.full((grid.size, n_modes), np.nan)
     by_speed = ModesBySpeed(config, design, grid)
     for i, rpm in enumerate(grid):
-        found = by_speed.modes(rpm)
-        count = min(n_modes, found.frequency_hz.size)
-        frequency[i, :count] = found.frequency_hz[:count]
-        damping[i, :count] = found.damping_ratio[:count]
+        found_frequency, found_damping = by_speed.at(rpm)
+        count = min(n_modes, found_frequency.size)
+        frequency[i, :count] = found_frequency[:count]
+        damping[i, :count] = found_damping[:count]
     return xr.Dataset(
         {
             "frequency_hz": (("rpm", "mode"), frequency, {"units": "Hz", "long_name": "damped natural frequency"}),
@@ -173,16 +159,16 @@ def critical_speeds(config: dict, design: str, rpm_range=(1500.0, 6000.0), order
             gap = table["frequency_hz"].sel(mode=mode).values - order * grid / 60.0
 
             def residual(rpm, mode=mode, order=order):
-                return by_speed.frequencies_hz(rpm)[mode - 1] - order * rpm / 60.0
+                return by_speed.at(rpm)[0][mode - 1] - order * rpm / 60.0
 
             roots = [grid[i] for i in np.flatnonzero(gap == 0)]
             roots += [scipy.optimize.brentq(residual, grid[i], grid[i + 1], xtol=1e-9)
                       for i in np.flatnonzero(gap[:-1] * gap[1:] < 0)]  # NaN (missing mode) never brackets
             for rpm in roots:
-                at = by_speed.modes(rpm)
-                if abs(at.frequency_hz[mode - 1] - order * rpm / 60.0) > 1e-6 * order * rpm / 60.0:
+                at_frequency, at_damping = by_speed.at(rpm)
+                if abs(at_frequency[mode - 1] - order * rpm / 60.0) > 1e-6 * order * rpm / 60.0:
                     continue  # a jump of the numbering (an overdamped motion turned oscillating), no crossing
                 found.append(CriticalSpeed(order=float(order), mode=int(mode), rpm=float(rpm),
                                            frequency_hz=float(order * rpm / 60.0),
-                                           damping_ratio=float(at.damping_ratio[mode - 1])))
+                                           damping_ratio=float(at_damping[mode - 1])))
     return sorted(found, key=lambda c: (c.rpm, c.order))

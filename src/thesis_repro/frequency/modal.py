@@ -98,13 +98,16 @@ def _oscillating(eigenvalues: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return real, oscillating[np.argsort(eigenvalues[oscillating].imag)]
 
 
-def damped_frequencies_hz(model: LinearModel) -> np.ndarray:
-    """``modes(model).frequency_hz`` [Hz] from the eigenvalues alone (no eigenvectors: about
-    two thirds of the cost; LAPACK's eigenvalues are the same with or without the vectors,
-    ``tests/frequency/test_modal.py``). No rigid-body check: for root finding on a model
-    :func:`modes` has accepted at a nearby speed."""
+def damped_frequencies(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """``(modes(model).frequency_hz, modes(model).damping_ratio)`` [Hz, -] from the eigenvalues
+    alone: LAPACK's eigenvalues are the same with or without the eigenvectors
+    (``tests/frequency/test_modal.py``), which cost about a third of the decomposition. Raises
+    :class:`RigidBodyModeError` as :func:`eigensystem` (which then names the DOF)."""
     eigenvalues = scipy.linalg.eigvals(state_matrix(model))
-    return eigenvalues[_oscillating(eigenvalues)[1]].imag / (2 * np.pi)
+    if np.min(np.abs(eigenvalues)) <= 1e-12 * np.max(np.abs(eigenvalues)):
+        eigensystem(model)  # raises, naming the DOF of the rigid-body motion
+    lam = eigenvalues[_oscillating(eigenvalues)[1]]
+    return lam.imag / (2 * np.pi), -lam.real / np.abs(lam)
 
 
 def modes(model: LinearModel) -> Modes:
