@@ -192,8 +192,9 @@ def speed_family(case: dict) -> SpeedFamily:
     couplings = np.asarray(inputs.couplings).reshape(-1, 4)
     centrifugal = np.flatnonzero(couplings[:, 0] == COUPLING_CENTRIFUGAL)
     coef = np.asarray(inputs.coef, dtype=np.float64).reshape(-1, 4)
-    static = from_kernel_inputs(inputs._replace(couplings=np.delete(couplings, centrifugal, axis=0),
-                                                coef=np.delete(coef, centrifugal, axis=0)), names).stiffness
+    static = model.stiffness if centrifugal.size == 0 else from_kernel_inputs(
+        inputs._replace(couplings=np.delete(couplings, centrifugal, axis=0),
+                        coef=np.delete(coef, centrifugal, axis=0)), names).stiffness
     return SpeedFamily(model=model, rpm=float(case["rpm"]), dofs=couplings[centrifugal, 1].astype(np.int64),
                        coefficients=coef[centrifugal, 0].copy(), static_stiffness=static)
 

@@ -404,7 +404,7 @@ class FamilySolver:
         return response[:n_out] + np.einsum("rof,fr->of", update[:, :n_out, :], factor * shift[None, :])
 
 
-def _machines(case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
+def _machines(family, case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
     """Yield (modal response at a speed: (rpm, omega, modal loads) -> Q, modal loads) for each
     speed of ``grid`` [rev/min].
 
@@ -415,8 +415,8 @@ def _machines(case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray,
     too, through the Woodbury update of :class:`FamilySolver`, once :func:`check_speed_family`
     has confirmed that the family reproduces the linear model at the top speed bit for bit.
     Otherwise (an absorber type whose speed enters elsewhere) each speed gets its own.
+    ``family``: the :func:`~thesis_repro.frequency.linear.speed_family` of ``case``.
     """
-    family = speed_family(case)
     if not family.speed_dependent:
         solver = HarmonicSolver(family.model, dofs)
         modal_loads = solver.modal_loads(loads)
@@ -454,11 +454,11 @@ def responses(case: dict, rpms, points=THESIS_POINTS, max_frequency_hz: float = 
     check_steady_case(case)
     grid = speed_array(rpms)
     case = _at_speed(case, float(grid.min()))
-    model = linear_model(case)
-    point_numbers, dofs = _point_dofs(points, model.n_points)
-    loads = harmonic_loads(model, harmonic_count(float(grid.min()), max_frequency_hz))
-    for rpm, (response, modal_loads) in zip(grid, _machines(case, grid, dofs, loads, max_frequency_hz),
-                                            strict=True):
+    family = speed_family(case)
+    point_numbers, dofs = _point_dofs(points, family.model.n_points)
+    loads = harmonic_loads(family.model, harmonic_count(float(grid.min()), max_frequency_hz))
+    machines = _machines(family, case, grid, dofs, loads, max_frequency_hz)
+    for rpm, (response, modal_loads) in zip(grid, machines, strict=True):
         yield _steady_state(response, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
 
 
