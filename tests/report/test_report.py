@@ -15,15 +15,6 @@ from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError
 from thesis_repro.report.build import build_report
 from thesis_repro.report.catalogue import FIGURES, TABLES
-from thesis_repro.report.conclusions import (
-    FAILS,
-    HOLDS,
-    NOT_EVALUABLE,
-    Source,
-    champion,
-    exception_speeds,
-    only_reducer,
-)
 from thesis_repro.report.footer import workflow_config_hash
 from thesis_repro.report.model_tables import mass_table
 from thesis_repro.report.spectrum_features import drift_ratio, increases_at, psplot_test_signal, spectral_peaks
@@ -33,6 +24,15 @@ from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import amplitude_spectrum
 from thesis_repro.storage.layout import record_path
 from thesis_repro.studies.ablation import LEFT_OUT, ablation_runs_document
+from thesis_repro.studies.conclusions import (
+    FAILS,
+    HOLDS,
+    NOT_EVALUABLE,
+    Source,
+    champion,
+    exception_speeds,
+    only_reducer,
+)
 from thesis_repro.studies.elastomer_divergence import rk4_amplification
 from thesis_repro.studies.settings import load_report_settings
 

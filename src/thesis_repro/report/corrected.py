@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from thesis_repro.report import figures
 from thesis_repro.report.catalogue import TABLES
-from thesis_repro.report.conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source, chapter_five
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
 from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.studies.conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source, chapter_five
 
 CORRECTED = "corrected"
 #: Statistics tables with a comparison of designs against engine speed.

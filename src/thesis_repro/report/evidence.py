@@ -8,8 +8,6 @@ from __future__ import annotations
 import statistics as stats_lib
 from dataclasses import dataclass
 
-import numpy as np
-
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
 from thesis_repro.reproduction.results import Case, ResultSet
 
@@ -66,12 +64,3 @@ def kernel_speed(runs: list[dict], fidelity: str) -> tuple[float, int] | None:
     """(median µs per RK4 step, number of runs) of the tracked ``ok`` runs of ``fidelity``."""
     values = [r["us_per_step"] for r in runs if r["fidelity"] == fidelity and r.get("us_per_step")]
     return (float(stats_lib.median(values)), len(values)) if values else None
-
-
-def fraction_in_range(frequency_hz, amplitude, low_hz: float, high_hz: float, band=(150.0, 550.0)) -> float:
-    """Share of the band's amplitude sum that lies in [low_hz, high_hz] (dimensionless)."""
-    frequency_hz, amplitude = np.asarray(frequency_hz), np.asarray(amplitude)
-    in_band = (frequency_hz >= band[0]) & (frequency_hz <= band[1])
-    inside = in_band & (frequency_hz >= low_hz) & (frequency_hz <= high_hz)
-    total = float(np.sum(amplitude[in_band]))
-    return float(np.sum(amplitude[inside]) / total) if total > 0 else float("nan")

@@ -6,16 +6,20 @@ with one window for every design, or the corrected physics. The verdict (``holds
 ``does not hold``, ``not evaluable``) and its evidence sentence are generated from the
 numbers; nothing here is written from memory. Statistics are the thesis's band sum/max
 [in]; speeds in rev/min.
+
+Each verdict also carries the ``quantities`` it rests on (named numbers, e.g. the speed of the
+free end's peak or the margin of a champion over the runner-up), so that a study can follow
+them over many model variants (:mod:`thesis_repro.studies.robustness`). The report renders the
+verdicts (:mod:`thesis_repro.report.corrected`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from thesis_repro.report.evidence import fraction_in_range
 from thesis_repro.reproduction.results import Case
 from thesis_repro.spectral import amplitude_spectrum
 
@@ -36,10 +40,12 @@ class Source:
 
 @dataclass(frozen=True)
 class Verdict:
-    """The outcome of one conclusion on one source, with the sentence that says why."""
+    """The outcome of one conclusion on one source, with the sentence that says why and the
+    quantities it rests on (name → value, in the unit the name says: rpm, in, or 1)."""
 
     status: str
     evidence: str
+    quantities: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -48,6 +54,15 @@ class Conclusion:
 
     quote: str
     test: Callable
+
+
+def fraction_in_range(frequency_hz, amplitude, low_hz: float, high_hz: float, band=(150.0, 550.0)) -> float:
+    """Share of the band's amplitude sum that lies in [low_hz, high_hz] (dimensionless)."""
+    frequency_hz, amplitude = np.asarray(frequency_hz), np.asarray(amplitude)
+    in_band = (frequency_hz >= band[0]) & (frequency_hz <= band[1])
+    inside = in_band & (frequency_hz >= low_hz) & (frequency_hz <= high_hz)
+    total = float(np.sum(amplitude[in_band]))
+    return float(np.sum(amplitude[inside]) / total) if total > 0 else float("nan")
 
 
 def _speeds_text(speeds) -> str:
@@ -93,7 +108,8 @@ def critical_range(source: Source, speeds, low: float = 4000.0, high: float = 50
         peaks[point] = max(series, key=series.get)
     inside = all(low <= rpm <= high for rpm in peaks.values())
     return Verdict(HOLDS if inside else FAILS, f"the free end's sum peaks at {peaks[10]:g} rev/min (point 10) and "
-                                               f"{peaks[19]:g} rev/min (point 19)")
+                                               f"{peaks[19]:g} rev/min (point 19)",
+                   {"peak_rpm_10": float(peaks[10]), "peak_rpm_19": float(peaks[19])})
 
 
 def energy_share(source: Source, speeds, rpm: float = 4000.0, band=(250.0, 322.0)) -> Verdict:
@@ -104,21 +120,24 @@ def energy_share(source: Source, speeds, rpm: float = 4000.0, band=(250.0, 322.0
     frequency, amplitude = amplitude_spectrum(source.signal(case, 10))
     share = fraction_in_range(frequency, amplitude, *band)
     return Verdict(HOLDS if share > 0.5 else FAILS, f"{100 * share:.1f} % of point 10's band sum at {rpm:g} rev/min "
-                                                    f"lies in {band[0]:g}–{band[1]:g} Hz")
+                                                    f"lies in {band[0]:g}–{band[1]:g} Hz", {"share": share})
 
 
 def peaks_thin_out(source: Source, speeds) -> Verdict:
     """Point 19 of the free end has fewer, larger band peaks at the top speed than at the lowest."""
-    found = {rpm: source.peaks(case, 19) for rpm in speeds for case in [source.case("free_end", rpm)] if case.ok}
-    if len(found) < 2:
-        return Verdict(NOT_EVALUABLE, f"free end: {len(found)} speeds with results")
-    first, last = min(found), max(found)
+    cases = {rpm: case for rpm in speeds for case in [source.case("free_end", rpm)] if case.ok}
+    if len(cases) < 2:
+        return Verdict(NOT_EVALUABLE, f"free end: {len(cases)} speeds with results")
+    first, last = min(cases), max(cases)
+    found = {r: source.peaks(cases[r], 19) for r in (first, last)}
     counts = {r: len(found[r]) for r in (first, last)}
     largest = {r: max((a for _, a in found[r]), default=0.0) for r in (first, last)}
     holds = counts[last] < counts[first] and largest[last] > largest[first]
     return Verdict(HOLDS if holds else FAILS, f"{counts[first]} peaks up to {largest[first]:.4f} in at "
                                               f"{first:g} rev/min, {counts[last]} up to {largest[last]:.4f} in at "
-                                              f"{last:g} rev/min")
+                                              f"{last:g} rev/min",
+                   {"peaks_lowest_speed": float(counts[first]), "peaks_top_speed": float(counts[last]),
+                    "largest_peak_lowest_speed": float(largest[first]), "largest_peak_top_speed": float(largest[last])})
 
 
 def champion(source: Source, speeds, designs: tuple[str, ...], expected: str, key: str = "sum_19") -> Verdict:
@@ -131,8 +150,11 @@ def champion(source: Source, speeds, designs: tuple[str, ...], expected: str, ke
     means = {d: float(np.mean([series[d][r] for r in common])) for d in series}
     best = min(means, key=means.get)
     ranking = ", ".join(f"{d} {means[d]:.4f}" for d in sorted(means, key=means.get))
+    runner_up = min(means[d] for d in means if d != expected)
     return Verdict(HOLDS if best == expected else FAILS, f"mean {key} in over {_speeds_text(common)} rev/min: "
-                                                          f"{ranking}{_left_out(source, left_out, speeds)}")
+                                                          f"{ranking}{_left_out(source, left_out, speeds)}",
+                   {f"mean_{key}_{expected}": means[expected],
+                    "relative_margin": runner_up / means[expected] - 1})
 
 
 def only_reducer(source: Source, speeds, designs: tuple[str, ...], reducer: str, key: str = "sum_19") -> Verdict:
@@ -146,11 +168,13 @@ def only_reducer(source: Source, speeds, designs: tuple[str, ...], reducer: str,
     mine, compared = lowered.pop(reducer)
     others = [f"{d} at {_speeds_text(lower)}" for d, (lower, _) in lowered.items() if lower]
     holds = len(mine) > len(compared) / 2 and not others
+    others_lowering = sum(len(lower) for lower, _ in lowered.values())
     return Verdict(HOLDS if holds else FAILS,
                    f"{reducer} lowers {key} below the free end's at {len(mine)} of {len(compared)} speeds; "
                    f"of the other {len(lowered)} designs with results "
                    f"{'none does at any speed' if not others else 'these do: ' + '; '.join(others)}"
-                   f"{_left_out(source, left_out, speeds)}")
+                   f"{_left_out(source, left_out, speeds)}",
+                   {"speeds_lowered": float(len(mine)), "other_design_speeds_lowered": float(others_lowering)})
 
 
 def exception_speeds(source: Source, speeds, design: str, other: str, key: str, expected, worse: bool) -> Verdict:
@@ -163,7 +187,8 @@ def exception_speeds(source: Source, speeds, design: str, other: str, key: str, 
     relation = "above" if worse else "below"
     return Verdict(HOLDS if found == expected else FAILS,
                    f"{design}'s {key} is {relation} {other}'s at {_speeds_text(found)} of {_speeds_text(common)} "
-                   f"rev/min (the thesis: {_speeds_text(expected)})")
+                   f"rev/min (the thesis: {_speeds_text(expected)})",
+                   {"speeds_differing_from_thesis": float(len(set(found) ^ set(expected)))})
 
 
 def chapter_five() -> list[Conclusion]:
