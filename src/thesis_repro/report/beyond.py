@@ -16,9 +16,8 @@ from thesis_repro.report import figures
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
 from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.studies.beyond_thesis import AGREEMENT
 
-#: Agreement required between RK4 and the steady state (1e-3 relative).
-AGREEMENT = 1e-3
 #: Engine orders drawn as lines in the order-tracking figure.
 TRACKED_ORDERS = (0.5, 1.0, 2.0, 3.0, 4.0)
 

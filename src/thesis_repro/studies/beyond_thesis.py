@@ -37,6 +37,9 @@ from thesis_repro.storage.layout import design_table_paths, run_file
 
 #: The design the tuned absorbers are compared with.
 BASELINE_DESIGN = "free_end"
+#: Agreement required between RK4 and the steady state (1e-3 relative): the report's check of
+#: agreement.nc and the robustness study's refusal (thesis_repro.studies.robustness.outcomes).
+AGREEMENT = 1e-3
 
 
 def _designs(config: dict, designs) -> list[str]:
