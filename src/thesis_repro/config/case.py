@@ -83,8 +83,9 @@ def apply_overrides(case: dict, assignments: list[str] | None, config: dict | No
 
     ``KEY`` is a short name (a design parameter, a solver setting or a switch, e.g.
     ``bdamp``, ``t_skip``, ``float32``) or a dotted path into the case
-    (``model.bearings.stiffness``). ``VALUE`` is parsed as YAML (numbers, booleans,
-    strings; ``2e6`` is a number). An unknown key raises :class:`ConfigError` listing the allowed short names.
+    (``model.bearings.stiffness``; a number indexes a list: ``model.crank_web_masses.code.0.mass``).
+    ``VALUE`` is parsed as YAML (numbers, booleans, strings; ``2e6`` is a number). An unknown key raises
+    :class:`ConfigError` listing the allowed short names.
     """
     case = copy.deepcopy(case)
     short = override_keys(case)
@@ -100,15 +101,28 @@ def apply_overrides(case: dict, assignments: list[str] | None, config: dict | No
                               f"or a dotted path such as model.bearings.stiffness")
         target = case
         for i, part in enumerate(path[:-1]):
-            if not isinstance(target, dict) or part not in target:
+            if not _has_item(target, part):
                 raise ConfigError(f"--set {key}: {'.'.join(path[:i + 1])} does not exist in the case configuration")
-            target = target[part]
-        if not isinstance(target, dict) or path[-1] not in target:
-            allowed = ", ".join(sorted(target)) if isinstance(target, dict) else ""
+            target = target[_item(target, part)]
+        if not _has_item(target, path[-1]):
+            allowed = ", ".join(sorted(target)) if isinstance(target, dict) else \
+                f"indices 0 to {len(target) - 1}" if isinstance(target, list) else ""
             raise ConfigError(f"--set {key}: unknown key {path[-1]!r}; allowed here: {allowed}")
-        target[path[-1]] = value
+        target[_item(target, path[-1])] = value
     validate_case(case)
     return case
+
+
+def _item(target, part: str):
+    """The key of ``part`` in ``target``: itself in a mapping, an index (``0``, ``1`` …) in a list."""
+    return int(part) if isinstance(target, list) else part
+
+
+def _has_item(target, part: str) -> bool:
+    """True if ``part`` names an entry of ``target`` (a key of a mapping, an index of a list)."""
+    if isinstance(target, list):
+        return part.isdigit() and int(part) < len(target)
+    return isinstance(target, dict) and part in target
 
 
 def validate_case(case: dict) -> None:
