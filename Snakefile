@@ -9,6 +9,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/forensics.smk"
+include: "workflow/rules/robustness.smk"
 
 
 localrules: all
@@ -21,4 +22,14 @@ rule all:
         DIFF_OUTPUTS,
         REPORT_OUTPUT,
         STUDY_OUTPUTS,
-    default_target: True
+    default_target: ROBUSTNESS is None
+
+
+if ROBUSTNESS is not None:  # a robustness study (workflow/rules/robustness.smk) is the default target
+
+    localrules: robustness
+
+    rule robustness:
+        input:
+            ROBUSTNESS_OUTPUTS,
+        default_target: True

@@ -47,3 +47,8 @@ class StatisticsError(ValueError):
 
 class TrackingError(RuntimeError):
     """The tracking store cannot be opened, read or written (the message names the file)."""
+
+
+class StudyRefusedError(ValueError):
+    """A study will not report: its checks failed (e.g. RK4 and the steady state disagree
+    beyond the agreement tolerance); the message names the cases and the tolerance."""

@@ -15,9 +15,11 @@ import sys
 from pathlib import Path
 
 from thesis_repro.config.loader import load_workflow_config
+from thesis_repro.config.robustness import robustness_study
 from thesis_repro.errors import ConfigError, DivergenceError, TrackingError, WindowIncompleteError
 from thesis_repro.execution import run_cases
 from thesis_repro.report.build import build_report
+from thesis_repro.report.robustness_page import build_robustness_page
 from thesis_repro.report.study_page import build_study_page
 from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff.compute import compute_diff
@@ -48,6 +50,11 @@ from thesis_repro.studies.forensics.loading import load_spaces
 from thesis_repro.studies.forensics.ranking import write_forensics
 from thesis_repro.studies.forensics.space import RESULTS_FOLDER as FORENSICS_RESULTS_FOLDER
 from thesis_repro.studies.forensics.space import forensics_directory
+from thesis_repro.studies.robustness import evaluation as robustness_evaluation
+from thesis_repro.studies.robustness import outcomes as robustness_outcomes
+from thesis_repro.studies.robustness import rk4_check as robustness_rk4
+from thesis_repro.studies.robustness.sampling import factors as robustness_factors
+from thesis_repro.studies.robustness.sampling import unit_sample
 from thesis_repro.studies.settings import load_report_settings
 
 logger = logging.getLogger(__name__)
@@ -218,6 +225,66 @@ def study_page_job(snakemake_config: dict, page: str, table: str, best: str, log
         results = results_root(table, Path("study") / Path(table).name)
         build_study_page(config, results, Path(page), table, best)
         logger.info("%s", f"wrote {page}, {table} and {best}")
+
+    guarded_job(log_path, work)
+
+
+def _robustness(snakemake_config: dict):
+    """The loaded configuration and its robustness study (ConfigError if it has none)."""
+    config = load_workflow_config(snakemake_config)
+    study = robustness_study(config)
+    if study is None:
+        raise ConfigError("robustness: the configuration has no robustness study")
+    return config, study
+
+
+def robustness_evaluation_job(snakemake_config: dict, job: int, output: str, log_path: str) -> None:
+    """Evaluation job ``job`` of the robustness study: its samples by the steady state (``output``)."""
+
+    def work():
+        config, study = _robustness(snakemake_config)
+        write_atomic(robustness_evaluation.evaluate_job(config, study, job), output)
+        logger.info("%s", f"wrote {output}")
+
+    guarded_job(log_path, work)
+
+
+def robustness_rk4_job(snakemake_config: dict, output: str, log_path: str) -> None:
+    """The robustness study's RK4 check: its declared share of samples integrated (``output``)."""
+
+    def work():
+        config, study = _robustness(snakemake_config)
+        cases = robustness_rk4.checked_cases(study)
+        logger.info("%s", f"RK4 check: {len(cases)} cases of {study.n_samples} samples")
+        write_atomic(robustness_rk4.rk4_dataset(config, study, robustness_factors(study, unit_sample(study)), cases),
+                     output)
+        logger.info("%s", f"wrote {output}")
+
+    guarded_job(log_path, work)
+
+
+def robustness_outcomes_job(snakemake_config: dict, evaluations: list[str], rk4: str, table: str, outcomes: str,
+                            log_path: str) -> None:
+    """The robustness study's outcomes (``table`` CSV, ``outcomes`` JSON), or its refusal when
+    RK4 and the steady state disagree (nothing written)."""
+
+    def work():
+        config, study = _robustness(snakemake_config)
+        found = robustness_outcomes.outcomes_from_files(study, evaluations, rk4,
+                                                        robustness_evaluation.nominal_values(config, study))
+        robustness_outcomes.write_outcomes(found, table, outcomes)
+        logger.info("%s", f"wrote {table} and {outcomes}")
+
+    guarded_job(log_path, work)
+
+
+def robustness_page_job(snakemake_config: dict, outcomes: str, page: str, log_path: str) -> None:
+    """The robustness study's page (``page``) from its outcomes."""
+
+    def work():
+        config, _ = _robustness(snakemake_config)
+        build_robustness_page(config, outcomes, page)
+        logger.info("%s", f"wrote {page}")
 
     guarded_job(log_path, work)
 

@@ -288,6 +288,8 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
         if name not in fidelities:
             raise ConfigError(f"{source}: fidelities: {name!r} is not defined in {fidelities_file}; "
                               f"allowed: {', '.join(sorted(fidelities))}")
+    if "robustness" in config:  # its cross-field checks: thesis_repro.config.robustness.robustness_study
+        validate_against_schema(config["robustness"], "robustness", f"{source}: robustness")
     try:
         design_grid(config)  # the study's baseline and speed ranges, before any job
     except ConfigError as error:

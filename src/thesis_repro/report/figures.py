@@ -433,3 +433,18 @@ def change_maps(panels: dict, row_labels: list[str], column_labels: list[str], r
         colourbar.set_label(colour_label)
         colourbar.ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(xmax=1.0))
     return to_svg(figure)
+
+
+def band_panels(rpm, panels: dict, ylabel: str) -> str:
+    """Response bands against speed [rev/min]: ``panels = {title: {label: (low, median, high)}}``,
+    each curve the median (line) inside its shaded low–high band, one panel per title side by side."""
+    figure, axes_row = plt.subplots(1, len(panels), figsize=(3.4 * len(panels), 3.0), squeeze=False)
+    for axes, (title, curves) in zip(axes_row[0], panels.items(), strict=True):
+        for colour, (label, (low, median, high)) in zip(palette(len(curves)), curves.items(), strict=False):
+            axes.fill_between(rpm, low, high, color=colour, alpha=0.25, linewidth=0)
+            axes.plot(rpm, median, color=colour, linewidth=0.9, marker=".", label=label)
+        axes.set_title(title, fontsize=8)
+        axes.set_xlabel("engine speed (rev/min)")
+        axes.set_ylabel(ylabel)
+        _legend(axes)
+    return to_svg(figure)

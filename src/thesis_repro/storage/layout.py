@@ -19,6 +19,15 @@ DIFF_MARKDOWN = "diff.md"
 DIFF_JSON = "diff.json"
 #: RK4 against the exact steady state (the analyses beyond the thesis), relative to the results directory.
 AGREEMENT_FILE = "beyond/agreement.nc"
+#: The robustness study's table and outcomes (thesis_repro.studies.robustness), and its work files.
+ROBUSTNESS_TABLE = "study/robustness.csv"
+ROBUSTNESS_OUTCOMES = "study/robustness.json"
+ROBUSTNESS_RK4_FILE = "study/robustness/rk4_check.nc"
+
+
+def robustness_evaluation_file(job: int) -> str:
+    """The evaluation file of the robustness study's job ``job`` (relative to the results directory)."""
+    return f"study/robustness/evaluation_{job}.nc"
 
 
 def ablation_diff_file(switch: str) -> str:

@@ -64,3 +64,6 @@ properties:
         minItems: 1
         description: "speed ranges [low, high] (rev/min) of the study page's maps and best designs (default: one range over all speeds)"
         items: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+  robustness:
+    type: object
+    description: "the robustness and sensitivity study (validated against robustness.schema.yaml; thesis_repro.studies.robustness, docs/robustness.md)"

@@ -1,0 +1,95 @@
+# The robustness and sensitivity study (docs/robustness.md), active only when the configuration has
+# a `robustness` section (config/studies/robustness.yaml): then its page is the default target (rule
+# robustness in the Snakefile: an included file cannot set it), and the thesis reproduction runs only
+# when asked for (`snakemake all`). Ordinary jobs, so the Slurm profile
+# spreads them: `jobs` evaluation jobs (the steady state of their share of the samples), one RK4
+# check, the outcomes (refused when RK4 and the steady state disagree), the page.
+import math
+
+from thesis_repro.config.robustness import robustness_study
+from thesis_repro.report.robustness_page import robustness_page_file
+from thesis_repro.storage.layout import (ROBUSTNESS_OUTCOMES, ROBUSTNESS_RK4_FILE, ROBUSTNESS_TABLE,
+                                         robustness_evaluation_file)
+
+try:
+    ROBUSTNESS = robustness_study(SETTINGS)  # its cross-field checks, before any job
+except ConfigError as error:
+    sys.exit(f"thesis-repro: configuration error: {error}")
+
+#: measured 2.3 s per sample (all designs x speeds) on a 2-core machine (docs/robustness.md); x2 margin
+ROBUSTNESS_SECONDS_PER_SAMPLE = 5.0
+
+if ROBUSTNESS is not None:
+    ROBUSTNESS_EVALUATIONS = [f"{RESULTS}/{robustness_evaluation_file(job)}" for job in range(ROBUSTNESS.jobs)]
+    ROBUSTNESS_OUTPUTS = [str(robustness_page_file(SETTINGS)), f"{RESULTS}/{ROBUSTNESS_TABLE}",
+                          f"{RESULTS}/{ROBUSTNESS_OUTCOMES}"]
+
+    rule robustness_evaluation:
+        output:
+            f"{RESULTS}/study/robustness/evaluation_{{job}}.nc",
+        params:
+            job=lambda wildcards: int(wildcards.job),
+            study=SETTINGS["robustness"],  # re-run when the study changes
+        wildcard_constraints:
+            job=r"\d+",
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=math.ceil(ROBUSTNESS.n_samples / ROBUSTNESS.jobs * ROBUSTNESS_SECONDS_PER_SAMPLE / 60) + 2,
+        log:
+            f"{RESULTS}/logs/robustness/evaluation_{{job}}.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/robustness/evaluation_{{job}}.tsv"
+        script:
+            "../scripts/robustness_evaluation.py"
+
+    rule robustness_rk4:
+        output:
+            f"{RESULTS}/{ROBUSTNESS_RK4_FILE}",
+        params:
+            study=SETTINGS["robustness"],
+        threads: 1
+        resources:
+            mem_mb=1500,
+            runtime=30,
+        log:
+            f"{RESULTS}/logs/robustness/rk4_check.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/robustness/rk4_check.tsv"
+        script:
+            "../scripts/robustness_rk4.py"
+
+    rule robustness_outcomes:
+        input:
+            evaluations=ROBUSTNESS_EVALUATIONS,
+            rk4=f"{RESULTS}/{ROBUSTNESS_RK4_FILE}",
+        output:
+            table=ROBUSTNESS_OUTPUTS[1],
+            outcomes=ROBUSTNESS_OUTPUTS[2],
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        log:
+            f"{RESULTS}/logs/robustness/outcomes.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/robustness/outcomes.tsv"
+        script:
+            "../scripts/robustness_outcomes.py"
+
+    rule robustness_page:
+        input:
+            outcomes=ROBUSTNESS_OUTPUTS[2],
+            templates=template_files(),
+        output:
+            ROBUSTNESS_OUTPUTS[0],
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=5,
+        log:
+            f"{RESULTS}/logs/robustness/page.log",
+        benchmark:
+            f"{RESULTS}/benchmarks/robustness/page.tsv"
+        script:
+            "../scripts/robustness_page.py"
