@@ -31,7 +31,7 @@ def toy_study(bounds, base_samples=1024, seed=7, designs=("free_end",), speeds=(
     functions below take the factors directly)."""
     parameters = tuple(UncertainParameter(f"x{i + 1}", ("model.none",), (), "uniform", low, high, "toy")
                        for i, (low, high) in enumerate(bounds))
-    return RobustnessStudy(parameters, base_samples, seed, 0.02, 1, 0.95, 2, "corrected", tuple(designs),
+    return RobustnessStudy(parameters, base_samples, seed, 0.02, 1, 300, 0.95, 2, "corrected", tuple(designs),
                            tuple(speeds), None)
 
 
@@ -155,7 +155,10 @@ def synthetic(study: RobustnessStudy, rk4_relative: float):
     cases = rk4_check.checked_cases(study)
     rk4 = np.array([[[float(statistics[rows.index(r), study.designs.index(d), study.speeds_rpm.index(rpm), p, s])
                       / (1 + rk4_relative) for s in range(2)] for p in range(2)] for r, d, rpm in cases])
-    check = xr.Dataset({"rk4": (("case", "point", "statistic"), rk4), "row": (("case",), [c[0] for c in cases]),
+    steady = rk4 * (1 + rk4_relative)
+    check = xr.Dataset({"rk4": (("case", "point", "statistic"), rk4),
+                        "steady": (("case", "point", "statistic"), steady),
+                        "row": (("case",), [c[0] for c in cases]),
                         "design": (("case",), np.array([c[1] for c in cases], dtype=object)),
                         "rpm": (("case",), [c[2] for c in cases]),
                         "status": (("case",), np.array(["ok"] * len(cases), dtype=object))},
@@ -170,6 +173,10 @@ def test_disagreement_beyond_the_tolerance_refuses():
         outcomes.agreement(evaluated, check)
     evaluated, check = synthetic(study, AGREEMENT / 2)  # negative control: within the tolerance
     assert max(c["largest_relative"] for c in outcomes.agreement(evaluated, check)) < AGREEMENT
+    check["steady"] = check["steady"] * (1 + 2 * AGREEMENT)  # RK4 agrees, the sweep's value does not
+    check["rk4"] = check["steady"].copy()
+    with pytest.raises(StudyRefusedError, match="disagree beyond"):
+        outcomes.agreement(evaluated, check)
 
 
 def test_the_outcomes_job_refuses_and_writes_nothing(tmp_path, study_config):
@@ -229,6 +236,8 @@ def rejected_study(tmp_path, change, *fragments):
     (lambda s: s.update(fidelity="thesis"), ("robustness: fidelity", "'corrected'")),
     (lambda s: s["rk4_check"].update(fraction=0), ("rk4_check.fraction",)),
     (lambda s: s["rk4_check"].pop("fraction"), ("rk4_check", "'fraction' is a required property")),
+    (lambda s: s["rk4_check"].update(revolutions=301), ("robustness.rk4_check.revolutions", "whole 4-stroke")),
+    (lambda s: s["rk4_check"].update(revolutions=100), ("robustness.rk4_check.revolutions", "150 plus")),
     (lambda s: s.update(samples=10), ("robustness: (top level)", "'samples' was unexpected")),
     (lambda s: s["parameters"]["bearing_stiffness"].update(factor=[2.0, 0.5]),
      ("robustness.parameters.bearing_stiffness.factor", "low < high")),

@@ -29,7 +29,8 @@ if ROBUSTNESS is not None:
             f"{RESULTS}/study/robustness/evaluation_{{job}}.nc",
         params:
             job=lambda wildcards: int(wildcards.job),
-            study=SETTINGS["robustness"],  # re-run when the study changes
+            # re-run when what the evaluation depends on changes (not the RK4 check's settings)
+            study={k: v for k, v in SETTINGS["robustness"].items() if k in ("fidelity", "sampler", "parameters", "jobs")},
         wildcard_constraints:
             job=r"\d+",
         threads: 1
@@ -47,7 +48,8 @@ if ROBUSTNESS is not None:
         output:
             f"{RESULTS}/{ROBUSTNESS_RK4_FILE}",
         params:
-            study=SETTINGS["robustness"],
+            study={k: v for k, v in SETTINGS["robustness"].items() if k in ("fidelity", "sampler", "parameters",
+                                                                           "rk4_check")},
         threads: 1
         resources:
             mem_mb=1500,

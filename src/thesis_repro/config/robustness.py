@@ -20,6 +20,8 @@ from thesis_repro.errors import ConfigError
 STUDY_FIDELITY = "corrected"
 DEFAULT_CONFIDENCE = 0.95
 DEFAULT_JOBS = 2
+#: Revolutions of the RK4 check's runs unless the section names them (docs/robustness.md).
+DEFAULT_RK4_REVOLUTIONS = 300
 
 
 @dataclass(frozen=True)
@@ -58,15 +60,16 @@ class UncertainParameter:
 class RobustnessStudy:
     """The ``robustness`` section: the parameters (in order), the Saltelli base sample count
     ``base_samples`` (N; N (D + 2) samples), the ``seed``, the RK4 check (``rk4_fraction`` of
-    the samples, ``rk4_cases_per_sample`` cases each), the ``confidence`` level, the number of
-    evaluation ``jobs``, the ``fidelity``, and the study's designs and speeds [rev/min] (the
-    workflow's)."""
+    the samples, ``rk4_cases_per_sample`` cases each, runs of ``rk4_revolutions``), the
+    ``confidence`` level, the number of evaluation ``jobs``, the ``fidelity``, and the study's
+    designs and speeds [rev/min] (the workflow's)."""
 
     parameters: tuple[UncertainParameter, ...]
     base_samples: int
     seed: int
     rk4_fraction: float
     rk4_cases_per_sample: int
+    rk4_revolutions: int
     confidence: float
     jobs: int
     fidelity: str
@@ -148,11 +151,18 @@ def robustness_study(config: dict) -> RobustnessStudy | None:
                           f"balanced only for powers of two: 4, 8, 16, 32, 64, ...)")
     parameters = tuple(_parameter(name, entry, config) for name, entry in section["parameters"].items())
     check = section["rk4_check"]
+    fidelity = section.get("fidelity", STUDY_FIDELITY)
+    revolutions = int(check.get("revolutions", DEFAULT_RK4_REVOLUTIONS))
+    base = config["fidelity_table"][fidelity]["solver"]["revolutions"]
+    if revolutions < base or (revolutions - base) % 2:
+        raise ConfigError(f"robustness.rk4_check.revolutions: {revolutions} must be the {fidelity} fidelity's "
+                          f"{base} plus whole 4-stroke cycles (an even number of revolutions more), so that the "
+                          f"RK4 window lies whole cycles after the steady state's")
     return RobustnessStudy(parameters=parameters, base_samples=n, seed=int(sampler["seed"]),
                            rk4_fraction=float(check["fraction"]),
-                           rk4_cases_per_sample=int(check.get("cases_per_sample", 1)),
+                           rk4_cases_per_sample=int(check.get("cases_per_sample", 1)), rk4_revolutions=revolutions,
                            confidence=float(section.get("confidence", DEFAULT_CONFIDENCE)),
                            jobs=int(section.get("jobs", DEFAULT_JOBS)),
-                           fidelity=section.get("fidelity", STUDY_FIDELITY),
+                           fidelity=fidelity,
                            designs=tuple(config["designs"]), speeds_rpm=tuple(float(r) for r in config["speeds_rpm"]),
                            report_file=section.get("report_file"))

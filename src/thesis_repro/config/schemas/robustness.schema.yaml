@@ -70,6 +70,10 @@ properties:
         type: integer
         minimum: 1
         description: "cases (design x speed, drawn with the seed) of each checked sample run by RK4 (default 1)"
+      revolutions:
+        type: integer
+        minimum: 1
+        description: "revolutions of each RK4 run from rest (default 300): the fidelity's (150) plus whole 4-stroke cycles, so that the transient from rest has decayed below the agreement tolerance at every speed; the window (the last 4096 samples) then lies a whole number of cycles after the steady state's"
   confidence:
     type: number
     exclusiveMinimum: 0

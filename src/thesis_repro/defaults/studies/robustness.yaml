@@ -80,7 +80,8 @@ robustness:
       reason: >-
         The loss modulus varies like the storage modulus; 30 % either way, independently.
   rk4_check:
-    fraction: 0.02             # 8 of the 352 samples also by RK4 (150 revolutions from rest)
+    fraction: 0.02             # 8 of the 352 samples also by RK4
     cases_per_sample: 1        # one design x speed of each checked sample, drawn with the seed
+    revolutions: 300           # from rest: the transient decays below the tolerance (docs/robustness.md)
   confidence: 0.95
   jobs: 4                      # evaluation jobs (Snakemake); the Slurm profile spreads more

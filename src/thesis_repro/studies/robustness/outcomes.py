@@ -47,10 +47,17 @@ def combine(evaluations: list[xr.Dataset]) -> xr.Dataset:
                      compat="override").sortby("sample")
 
 
+def _relative(value: float, reference: float) -> float:
+    return value / reference - 1 if reference else float("inf")
+
+
 def agreement(evaluated: xr.Dataset, rk4: xr.Dataset, tolerance: float = AGREEMENT) -> list[dict]:
     """Each RK4-checked case beside its steady state: ``row``, ``design``, ``rpm``, ``status``
-    and, per statistic ``sum_10`` …, RK4, steady state and the relative difference steady / RK4 − 1.
-    Raises StudyRefusedError naming the cases beyond ``tolerance`` (or not run to the end)."""
+    and, per statistic ``sum_10`` …, RK4, the steady state of the same case and window, the
+    sweep's value the study uses, and the relative differences steady / RK4 − 1 and
+    sweep / steady − 1 (the window lies whole cycles later: the same periodic solution).
+    Raises StudyRefusedError naming the cases where either is beyond ``tolerance`` (or whose run
+    did not finish)."""
     cases, bad = [], []
     for i in range(rk4.sizes["case"]):
         row, design, rpm = int(rk4["row"][i]), str(rk4["design"].values[i]), float(rk4["rpm"][i])
@@ -58,12 +65,15 @@ def agreement(evaluated: xr.Dataset, rk4: xr.Dataset, tolerance: float = AGREEME
         worst = 0.0
         for point in THESIS_POINTS:
             for statistic in STATISTICS:
-                steady = float(evaluated["steady"].sel(sample=row, design=design, rpm=rpm, point=point,
-                                                          statistic=statistic))
+                swept = float(evaluated["steady"].sel(sample=row, design=design, rpm=rpm, point=point,
+                                                      statistic=statistic))
+                steady = float(rk4["steady"].sel(point=point, statistic=statistic)[i])
                 value = float(rk4["rk4"].sel(point=point, statistic=statistic)[i])
-                relative = steady / value - 1 if value else float("inf")
-                worst = max(worst, abs(relative)) if np.isfinite(relative) else float("inf")
-                entry["statistics"][f"{statistic}_{point}"] = {"rk4": value, "steady": steady, "relative": relative}
+                relative, sweep_relative = _relative(steady, value), _relative(swept, steady)
+                for difference in (relative, sweep_relative):
+                    worst = max(worst, abs(difference)) if np.isfinite(difference) else float("inf")
+                entry["statistics"][f"{statistic}_{point}"] = {"rk4": value, "steady": steady, "sweep": swept,
+                                                               "relative": relative, "sweep_relative": sweep_relative}
         entry["largest_relative"] = worst
         cases.append(entry)
         if entry["status"] != "ok" or not worst <= tolerance:
@@ -191,7 +201,8 @@ def study_outcomes(study: RobustnessStudy, evaluated: xr.Dataset, checked: list[
                                   "distribution": p.distribution, "factor": [p.low, p.high], "reason": p.reason,
                                   "nominal": nominal_values.get(p.name)} for p in study.parameters],
                   "skipped": evaluated.attrs.get("skipped", "")},
-        "rk4_check": {"fraction": study.rk4_fraction, "cases": checked, "tolerance": AGREEMENT,
+        "rk4_check": {"fraction": study.rk4_fraction, "revolutions": study.rk4_revolutions, "cases": checked,
+                      "tolerance": AGREEMENT,
                       "largest_relative": max(c["largest_relative"] for c in checked)},
         "conclusions": conclusions,
         "bands": {"rpm": list(study.speeds_rpm), "quantiles": list(BAND_QUANTILES),

@@ -3,10 +3,17 @@
 :func:`checked_cases` draws, with the study's seed, ``ceil(rk4_check.fraction × samples)``
 samples (at least one) and ``rk4_check.cases_per_sample`` distinct design × speed cases of
 each; :func:`rk4_dataset` integrates them together on the batched engine
-(:func:`thesis_repro.solver.simulate.simulate_many`: 150 revolutions from rest, the corrected
-window) and reduces each to the band statistics with the function the steady state uses
-(:func:`thesis_repro.spectral.band_statistics`). The comparison with the steady state, and the
-refusal, are :func:`thesis_repro.studies.robustness.outcomes.agreement`.
+(:func:`thesis_repro.solver.simulate.simulate_many`, the corrected window after
+``rk4_check.revolutions`` from rest, 300 by default) and reduces each to the band statistics with
+the function the steady state uses (:func:`thesis_repro.spectral.band_statistics`), beside the
+steady state of the same case (:func:`thesis_repro.frequency.steady_state.steady_state`).
+
+Why longer runs than the fidelity's 150 revolutions: the transient from rest decays with the
+shaft's light damping, and after 150 revolutions it is still above the agreement tolerance at some
+cases (measured: the nominal free end at 6000 rev/min, 1.1e-3; a sample's roller_1 at 2500
+rev/min, 1.01e-3; docs/robustness.md). The extra revolutions are whole 4-stroke cycles, so the
+steady state in the later window is the sweep's (checked too). The comparison and the refusal are
+:func:`thesis_repro.studies.robustness.outcomes.agreement`.
 """
 
 from __future__ import annotations
@@ -16,8 +23,9 @@ import math
 import numpy as np
 import xarray as xr
 
-from thesis_repro.config.case import case_config
+from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.config.robustness import RobustnessStudy
+from thesis_repro.frequency.steady_state import steady_state
 from thesis_repro.solver.simulate import simulate_many
 from thesis_repro.spectral import THESIS_POINTS, band_statistics
 from thesis_repro.studies.robustness.evaluation import STATISTICS, perturbed_config, perturbed_model
@@ -44,19 +52,26 @@ def rk4_dataset(config: dict, study: RobustnessStudy, factors: np.ndarray,
     runs = []
     for row, design, rpm in cases:
         machine = perturbed_config(perturbed_model(config, study, factors[row]), study, factors[row], design)
-        runs.append(case_config(machine, design, float(rpm), study.fidelity))
+        runs.append(apply_overrides(case_config(machine, design, float(rpm), study.fidelity),
+                                    [f"revolutions={study.rk4_revolutions}"]))
     results = simulate_many(runs)
     statistics = np.full((len(cases), len(THESIS_POINTS), len(STATISTICS)), np.nan)
-    for i, result in enumerate(results):
+    steady = np.full_like(statistics, np.nan)
+    for i, (case, result) in enumerate(zip(runs, results, strict=True)):
+        exact = steady_state(case, points=THESIS_POINTS).statistics()
+        steady[i] = [[exact[f"{s}_{point}"] for s in STATISTICS] for point in THESIS_POINTS]
         if result.status == "ok":
             for j, point in enumerate(THESIS_POINTS):
                 found = band_statistics(result.displacement[:, point - 1].astype(np.float64))
                 statistics[i, j] = [getattr(found, s) for s in STATISTICS]
     return xr.Dataset(
         {"rk4": (("case", "point", "statistic"), statistics, {"units": "in", "long_name": "band statistic of RK4"}),
+         "steady": (("case", "point", "statistic"), steady,
+                    {"units": "in", "long_name": "band statistic of the steady state, same case and window"}),
          "row": (("case",), np.array([c[0] for c in cases], dtype=np.int64)),
          "design": (("case",), np.array([c[1] for c in cases], dtype=object)),
          "rpm": (("case",), np.array([c[2] for c in cases], dtype=np.float64), {"units": "rev/min"}),
          "status": (("case",), np.array([r.status for r in results], dtype=object))},
         coords={"point": list(THESIS_POINTS), "statistic": list(STATISTICS)},
-        attrs={"fidelity": study.fidelity, "comment": "RK4: 150 revolutions from rest, the corrected window"})
+        attrs={"fidelity": study.fidelity, "revolutions": study.rk4_revolutions,
+               "comment": "RK4 from rest, the corrected window (the last 4096 samples) of these revolutions"})
