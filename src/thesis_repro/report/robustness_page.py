@@ -53,11 +53,11 @@ def _parameters_table(study: dict) -> Table:
 
 def _rk4_text(check: dict) -> object:
     cases = check["cases"]
-    return text("RK4 check: {} of the samples ({} cases: design × speed drawn with the seed) were also integrated "
-                "by RK4 on the batched engine (150 revolutions from rest); the largest relative difference of the "
+    return text("RK4 check: {} of the samples ({} design × speed cases drawn with the seed) were also integrated "
+                "by RK4 on the batched engine ({} revolutions from rest); the largest relative difference of the "
                 "four band statistics from the steady state is {}, within the tolerance {} of the report's "
                 "agreement check (the study refuses to report beyond it).", f"{100 * check['fraction']:g} %",
-                len(cases), f"{check['largest_relative']:.1e}", f"{check['tolerance']:g}")
+                len(cases), check["revolutions"], f"{check['largest_relative']:.1e}", f"{check['tolerance']:g}")
 
 
 def _flips_text(conclusion: dict, units: dict) -> str:
