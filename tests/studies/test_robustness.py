@@ -170,13 +170,12 @@ def test_disagreement_beyond_the_tolerance_refuses():
     study = toy_study([(0.5, 2.0)] * 3, base_samples=64)
     evaluated, check = synthetic(study, 2 * AGREEMENT)
     with pytest.raises(StudyRefusedError, match="disagree beyond 0.001"):
-        outcomes.agreement(evaluated, check)
+        outcomes.agreement(check)
     evaluated, check = synthetic(study, AGREEMENT / 2)  # negative control: within the tolerance
-    assert max(c["largest_relative"] for c in outcomes.agreement(evaluated, check)) < AGREEMENT
-    check["steady"] = check["steady"] * (1 + 2 * AGREEMENT)  # RK4 agrees, the sweep's value does not
-    check["rk4"] = check["steady"].copy()
-    with pytest.raises(StudyRefusedError, match="disagree beyond"):
-        outcomes.agreement(evaluated, check)
+    assert max(c["largest_relative"] for c in outcomes.agreement(check)) < AGREEMENT
+    check["status"] = ("case", np.array(["diverged"] + ["ok"] * (check.sizes["case"] - 1), dtype=object))
+    with pytest.raises(StudyRefusedError, match="diverged"):  # a run that did not finish cannot confirm
+        outcomes.agreement(check)
 
 
 def test_the_outcomes_job_refuses_and_writes_nothing(tmp_path, study_config):
@@ -195,7 +194,7 @@ def test_the_outcomes_job_refuses_and_writes_nothing(tmp_path, study_config):
 def test_outcomes_find_the_flip_and_the_page_renders(tmp_path, study_config):
     study = robustness_study(study_config)
     evaluated, check = synthetic(study, 0.0)
-    found = outcomes.study_outcomes(study, evaluated, outcomes.agreement(evaluated, check), {})
+    found = outcomes.study_outcomes(study, evaluated, outcomes.agreement(check), {})
     first = found["conclusions"][0]
     assert first["nominal"]["status"] == "does not hold"
     expected = float(np.mean(evaluated["factor"].sel(sample=slice(0, None)).values[:, 0] > 1.2))

@@ -16,8 +16,9 @@ try:
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 
-#: measured 2.3 s per sample (all designs x speeds) on a 2-core machine (docs/robustness.md); x2 margin
-ROBUSTNESS_SECONDS_PER_SAMPLE = 5.0
+#: measured 2.3 s per sample (all designs x speeds) on a quiet 2-core machine and 7-14 s under a load
+#: average of 20 (docs/robustness.md): the runtime asked per evaluation job allows 15 s
+ROBUSTNESS_SECONDS_PER_SAMPLE = 15.0
 
 if ROBUSTNESS is not None:
     ROBUSTNESS_EVALUATIONS = [f"{RESULTS}/{robustness_evaluation_file(job)}" for job in range(ROBUSTNESS.jobs)]
@@ -34,7 +35,7 @@ if ROBUSTNESS is not None:
         wildcard_constraints:
             job=r"\d+",
         threads: 1
-        resources:
+        resources:  # measured 557-667 MB (docs/robustness.md)
             mem_mb=1000,
             runtime=math.ceil(ROBUSTNESS.n_samples / ROBUSTNESS.jobs * ROBUSTNESS_SECONDS_PER_SAMPLE / 60) + 2,
         log:
@@ -51,7 +52,7 @@ if ROBUSTNESS is not None:
             study={k: v for k, v in SETTINGS["robustness"].items() if k in ("fidelity", "sampler", "parameters",
                                                                            "rk4_check")},
         threads: 1
-        resources:
+        resources:  # measured 681 MB, 778 s for 8 cases under a load average of 20 (docs/robustness.md)
             mem_mb=1500,
             runtime=30,
         log:

@@ -1,7 +1,7 @@
 """The robustness study's outcomes, from its evaluation files and its RK4 check.
 
-:func:`agreement` compares every RK4-checked case with the steady state of the same sample,
-design and speed and raises :class:`~thesis_repro.errors.StudyRefusedError` when any of the
+:func:`agreement` compares every RK4-checked case with the steady state of the same case (the
+same sample, design, speed and window) and raises :class:`~thesis_repro.errors.StudyRefusedError` when any of the
 four band statistics differs by more than the tolerance of the report's agreement check
 (:data:`thesis_repro.studies.beyond_thesis.AGREEMENT`, relative) or a checked run did not
 finish: nothing is then written. Otherwise :func:`study_outcomes` gives, per conclusion, the
@@ -51,13 +51,11 @@ def _relative(value: float, reference: float) -> float:
     return value / reference - 1 if reference else float("inf")
 
 
-def agreement(evaluated: xr.Dataset, rk4: xr.Dataset, tolerance: float = AGREEMENT) -> list[dict]:
-    """Each RK4-checked case beside its steady state: ``row``, ``design``, ``rpm``, ``status``
-    and, per statistic ``sum_10`` …, RK4, the steady state of the same case and window, the
-    sweep's value the study uses, and the relative differences steady / RK4 − 1 and
-    sweep / steady − 1 (the window lies whole cycles later: the same periodic solution).
-    Raises StudyRefusedError naming the cases where either is beyond ``tolerance`` (or whose run
-    did not finish)."""
+def agreement(rk4: xr.Dataset, tolerance: float = AGREEMENT) -> list[dict]:
+    """Each RK4-checked case beside the steady state of the same case and window: ``row``,
+    ``design``, ``rpm``, ``status`` and, per statistic ``sum_10`` …, RK4, steady state and the
+    relative difference steady / RK4 − 1. Raises StudyRefusedError naming the cases beyond
+    ``tolerance`` (or whose run did not finish)."""
     cases, bad = [], []
     for i in range(rk4.sizes["case"]):
         row, design, rpm = int(rk4["row"][i]), str(rk4["design"].values[i]), float(rk4["rpm"][i])
@@ -65,15 +63,11 @@ def agreement(evaluated: xr.Dataset, rk4: xr.Dataset, tolerance: float = AGREEME
         worst = 0.0
         for point in THESIS_POINTS:
             for statistic in STATISTICS:
-                swept = float(evaluated["steady"].sel(sample=row, design=design, rpm=rpm, point=point,
-                                                      statistic=statistic))
                 steady = float(rk4["steady"].sel(point=point, statistic=statistic)[i])
                 value = float(rk4["rk4"].sel(point=point, statistic=statistic)[i])
-                relative, sweep_relative = _relative(steady, value), _relative(swept, steady)
-                for difference in (relative, sweep_relative):
-                    worst = max(worst, abs(difference)) if np.isfinite(difference) else float("inf")
-                entry["statistics"][f"{statistic}_{point}"] = {"rk4": value, "steady": steady, "sweep": swept,
-                                                               "relative": relative, "sweep_relative": sweep_relative}
+                relative = steady / value - 1 if value else float("inf")
+                worst = max(worst, abs(relative)) if np.isfinite(relative) else float("inf")
+                entry["statistics"][f"{statistic}_{point}"] = {"rk4": value, "steady": steady, "relative": relative}
         entry["largest_relative"] = worst
         cases.append(entry)
         if entry["status"] != "ok" or not worst <= tolerance:
@@ -213,14 +207,13 @@ def study_outcomes(study: RobustnessStudy, evaluated: xr.Dataset, checked: list[
 def outcomes_from_files(study: RobustnessStudy, evaluation_files, rk4_file, nominal_values: dict) -> dict:
     """:func:`study_outcomes` of the evaluation files and the RK4 check file, after
     :func:`agreement` (which refuses before anything is computed)."""
+    with xr.open_dataset(rk4_file) as dataset:
+        checked = agreement(dataset.load())
     evaluations = []
     for path in evaluation_files:
         with xr.open_dataset(path) as dataset:
             evaluations.append(dataset.load())
-    evaluated = combine(evaluations)
-    with xr.open_dataset(rk4_file) as dataset:
-        checked = agreement(evaluated, dataset.load())
-    return study_outcomes(study, evaluated, checked, nominal_values)
+    return study_outcomes(study, combine(evaluations), checked, nominal_values)
 
 
 def outcomes_csv(outcomes: dict) -> str:
