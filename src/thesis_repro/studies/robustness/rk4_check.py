@@ -11,8 +11,8 @@ steady state of the same case (:func:`thesis_repro.frequency.steady_state.steady
 Why longer runs than the fidelity's 150 revolutions: the transient from rest decays with the
 shaft's light damping, and after 150 revolutions it is still above the agreement tolerance at some
 cases (measured: the nominal free end at 6000 rev/min, 1.1e-3; a sample's roller_1 at 2500
-rev/min, 1.01e-3; docs/robustness.md). The extra revolutions are whole 4-stroke cycles, so the
-steady state in the later window is the sweep's (checked too). The comparison and the refusal are
+rev/min, 1.01e-3; docs/robustness.md). The steady state is computed for the RK4 case's own
+window. The comparison and the refusal are
 :func:`thesis_repro.studies.robustness.outcomes.agreement`.
 """
 
