@@ -10,6 +10,7 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/forensics.smk"
 include: "workflow/rules/robustness.smk"
+include: "workflow/rules/crate.smk"
 
 
 localrules: all
@@ -22,6 +23,7 @@ rule all:
         DIFF_OUTPUTS,
         REPORT_OUTPUT,
         STUDY_OUTPUTS,
+        RUN_CRATE,
     default_target: ROBUSTNESS is None
 
 

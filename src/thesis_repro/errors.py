@@ -52,3 +52,8 @@ class TrackingError(RuntimeError):
 class StudyRefusedError(ValueError):
     """A study will not report: its checks failed (e.g. RK4 and the steady state disagree
     beyond the agreement tolerance); the message names the cases and the tolerance."""
+
+
+class ProvenanceError(ValueError):
+    """A crate or a results directory cannot be described or verified (not a crate, a crate of
+    another project, missing files); the message names the file."""

@@ -16,8 +16,9 @@ from pathlib import Path
 
 from thesis_repro.config.loader import load_workflow_config
 from thesis_repro.config.robustness import robustness_study
-from thesis_repro.errors import ConfigError, DivergenceError, TrackingError, WindowIncompleteError
+from thesis_repro.errors import ConfigError, DivergenceError, ProvenanceError, TrackingError, WindowIncompleteError
 from thesis_repro.execution import run_cases
+from thesis_repro.provenance.run_crate import build_run_crate
 from thesis_repro.report.build import build_report
 from thesis_repro.report.robustness_page import build_robustness_page
 from thesis_repro.report.study_page import build_study_page
@@ -300,7 +301,8 @@ def guarded_job(log_path: str, work) -> None:
     with open(log_path, "w") as log, package_logging(log), package_logging(sys.stderr, logging.ERROR):
         try:
             work()
-        except (ConfigError, DivergenceError, ValueError, TrackingError, WindowIncompleteError) as error:
+        except (ConfigError, DivergenceError, ValueError, TrackingError, WindowIncompleteError,
+                ProvenanceError) as error:
             logger.error("thesis-repro: %s: %s", type(error).__name__, error)
             raise SystemExit(1) from None
 
@@ -349,5 +351,18 @@ def diff_job(snakemake_config: dict, markdown: str, json_path: str, log_path: st
         diff = compute_diff(load_workflow_config(snakemake_config), results_root(markdown, DIFF_MARKDOWN))
         write_diff_reports(diff, markdown, json_path)
         logger.info("diff: exit code %s", diff.exit_code)
+
+    guarded_job(log_path, work)
+
+
+def crate_job(snakemake_config: dict, output: str, skip: list[str], log_path: str) -> None:
+    """The run crate of the results directory that holds ``output`` (its
+    ``{results}/ro-crate-metadata.json``), written in place; ``skip``: the job's own log and
+    benchmark (relative to the results directory), which are not finished while it runs."""
+
+    def work():
+        summary = build_run_crate(Path(output).parent, skip=tuple(skip))
+        logger.info("%s", f"wrote {output}: {summary.jobs} jobs, {summary.files} files "
+                          f"({summary.recorded_hashes} hashes from their run records)")
 
     guarded_job(log_path, work)

@@ -1,7 +1,7 @@
 """The folders are the architecture: every import in src/ goes down the layers, and none forms a cycle.
 
 The layers, lowest first (docs/architecture.md): errors, model, config, solver, spectral,
-frequency, storage, execution, reproduction, studies, report, and on top jobs and cli (the
+frequency, storage, execution, reproduction, studies, report, provenance, and on top jobs and cli (the
 only modules that may import every layer). A module may import its own layer and the layers
 below; imports inside functions count like any other.
 """
@@ -20,7 +20,7 @@ PACKAGE = REPO_ROOT / "src" / "thesis_repro"
 
 #: Layer of every top-level module or folder of the package, lowest first.
 LAYERS = ("errors", "model", "config", "solver", "spectral", "frequency", "storage", "execution",
-          "reproduction", "studies", "report", ("scheduling", "jobs", "cli"), ("__init__", "__main__"))
+          "reproduction", "studies", "report", "provenance", ("scheduling", "jobs", "cli"), ("__init__", "__main__"))
 
 
 def layer_rank(module: str) -> int:

@@ -3,7 +3,8 @@
 ``simulate`` and ``designs`` (:mod:`thesis_repro.cli.cases`), ``stats`` and ``diff``
 (:mod:`thesis_repro.cli.results`), ``compare`` (:mod:`thesis_repro.cli.compare`), ``runs``
 (:mod:`thesis_repro.cli.runs.commands`), ``report``
-(:mod:`thesis_repro.cli.report`). A configuration problem ends with exit status 2 and one
+(:mod:`thesis_repro.cli.report`), ``crate``, ``verify`` and ``repository-crate``
+(:mod:`thesis_repro.cli.provenance`). A configuration problem ends with exit status 2 and one
 line naming the field; a diverged case with exit status 3; a run whose output window did not
 fill with exit status 4; never with a traceback. A command whose reader goes away (``thesis-repro
 runs | head``) ends quietly with exit status 141, as a program killed by SIGPIPE does in a shell.
@@ -17,9 +18,16 @@ import os
 import sys
 from pathlib import Path
 
-from thesis_repro.cli import cases, compare, report, results
+from thesis_repro.cli import cases, compare, provenance, report, results
 from thesis_repro.cli.runs import commands as runs
-from thesis_repro.errors import ConfigError, DivergenceError, PublishedTableError, TrackingError, WindowIncompleteError
+from thesis_repro.errors import (
+    ConfigError,
+    DivergenceError,
+    ProvenanceError,
+    PublishedTableError,
+    TrackingError,
+    WindowIncompleteError,
+)
 from thesis_repro.jobs import package_logging
 
 EXIT_CONFIG = 2
@@ -45,7 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
     loudness.add_argument("-v", "--verbose", action="store_const", dest="log_level", const=logging.DEBUG,
                           help="print debugging messages too")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (cases, results, compare, runs, report):
+    for module in (cases, results, compare, runs, report, provenance):
         module.add_commands(commands, _add_config_argument)
     return parser
 
@@ -74,7 +82,7 @@ def _run(argv: list[str] | None) -> int:
     try:
         with package_logging(sys.stderr, args.log_level):  # progress lines of the library: the terminal
             return args.handler(args)
-    except (ConfigError, PublishedTableError, TrackingError) as error:
+    except (ConfigError, PublishedTableError, TrackingError, ProvenanceError) as error:
         print(f"thesis-repro: error: {error}", file=sys.stderr)
         return EXIT_CONFIG
     except DivergenceError as error:
