@@ -207,14 +207,16 @@ def build_run_crate(results_dir: Path | str, output: Path | str | None = None, i
     default: the results directory itself, referencing the files in place) and return a
     :class:`RunSummary`.
 
-    ``workdir`` is where the workflow ran (default: the invocation's working directory, whose
-    ``.snakemake/metadata`` has the jobs); ``repository`` the checkout with the Snakefile
+    ``workdir`` is where the workflow ran, whose ``.snakemake/metadata`` has the jobs (default:
+    the invocation's working directory, else the results directory's parent, else the current one);
+    ``repository`` the checkout with the Snakefile
     (default: this package's); ``agent``/``agent_id`` the person who ran it (default: the
     account name); ``skip``: output files (relative) to leave out, e.g. the crate job's own log.
     """
     results_dir = Path(results_dir).resolve()
     if not (results_dir / "runs").is_dir():
-        raise ProvenanceError(f"{results_dir}: not a results directory of thesis-repro (no runs/ folder)")
+        raise ProvenanceError(f"{results_dir}: not a results directory of thesis-repro (no runs/ folder; run "
+                              f"`snakemake -j2` first)")
     invocation = latest_invocation(results_dir)
     repository = Path(repository or project.REPOSITORY_ROOT)
     if not (repository / "Snakefile").is_file() or not (repository / LOCK_FILE).is_file():
@@ -224,11 +226,13 @@ def build_run_crate(results_dir: Path | str, output: Path | str | None = None, i
     mode = "in_place" if target == results_dir else ("include" if include_data else "reference")
     if mode == "in_place" and include_data:
         raise ProvenanceError("--include-data needs -o DIR or -o FILE.zip outside the results directory")
-    jobs = workflow_jobs(workdir or invocation.get("workdir") or Path.cwd(), results_dir)
+    candidates = [Path(workdir)] if workdir else [Path(invocation.get("workdir") or "."), results_dir.parent,
+                                                  Path.cwd()]
+    jobs = next((found for found in (workflow_jobs(place, results_dir) for place in candidates) if found), [])
     if not jobs:
-        raise ProvenanceError(f"{results_dir}: no Snakemake job metadata in {workdir or invocation.get('workdir')}"
-                              f"/.snakemake/metadata (give the workflow's working directory with --workdir)")
-
+        raise ProvenanceError(f"{results_dir}: no Snakemake job metadata for it in "
+                              f"{', '.join(str(p / '.snakemake' / 'metadata') for p in candidates)} (give the "
+                              f"workflow's working directory with --workdir)")
     crate = ROCrate(version=RO_CRATE_VERSION)
     files = output_files(results_dir, skip)
     hashes = digests(files)

@@ -32,7 +32,7 @@ import xarray as xr
 from thesis_repro.config.case import config_hash
 from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance import project
-from thesis_repro.provenance.run_crate import CONFIGURATION_FILE
+from thesis_repro.provenance.run_crate import CONFIGURATION_FILE, README_FILE, WORKFLOW_FOLDER
 from thesis_repro.solver.simulate import simulate_many
 from thesis_repro.storage.netcdf import result_dataset
 from thesis_repro.storage.provenance import package_versions
@@ -42,6 +42,8 @@ from thesis_repro.storage.tracking.records import run_record_files
 #: Largest difference of a re-run corrected case from its file, relative to each data
 #: variable's largest magnitude: float64 rounding under another compiler, not physics.
 CORRECTED_RTOL = 1e-9
+#: The crate's own files (not outputs of the run: they carry no checksum to check).
+CRATE_OWN_FILES = (README_FILE, project.METADATA_FILE)
 #: The packages whose versions decide the bits of a re-run.
 NUMERIC_PACKAGES = ("numpy", "numba", "llvmlite", "python")
 
@@ -68,7 +70,7 @@ class Source(NamedTuple):
 
     label: str
     cases: list[Case]
-    listed: dict[str, tuple[Path, str]]
+    listed: dict[str, tuple[Path, str | None]]
     results_label: str
 
 
@@ -106,9 +108,11 @@ def _crate_source(crate_dir: Path, label: str) -> Source:
                               f"{workflow.get('name', workflow['@id'])!r}, not thesis-repro's)")
     listed = {}
     for identifier, entity in graph.items():
-        if "sha256" in entity and "File" in np.atleast_1d(entity.get("@type", [])) and identifier != CONFIGURATION_FILE:
-            relative = entity.get("name", identifier) if identifier.startswith("file://") else unquote(identifier)
-            listed[relative] = (_entity_path(crate_dir, identifier), entity["sha256"])
+        relative = entity.get("name", identifier) if identifier.startswith("file://") else unquote(identifier)
+        if "File" not in np.atleast_1d(entity.get("@type", [])) or relative in CRATE_OWN_FILES or \
+                relative.startswith(f"{WORKFLOW_FOLDER}/"):
+            continue
+        listed[relative] = (_entity_path(crate_dir, identifier), entity.get("sha256"))
     missing = [relative for relative, (path, _) in listed.items() if not path.is_file()]
     if missing:
         raise ProvenanceError(f"{label}: {len(missing)} of the {len(listed)} files the crate lists are missing "
@@ -194,7 +198,9 @@ def check_hashes(source: Source) -> list[Check]:
     checks = []
     case_files = {case.relative for case in source.cases}
     for relative, (_, expected) in sorted(source.listed.items()):
-        if relative not in case_files:
+        if expected is None:
+            checks.append(Check(relative, False, "the crate records no SHA-256 for it"))
+        elif relative not in case_files:
             checks.append(Check(relative, True, "SHA-256 of the crate") if sha.get(relative) == expected else
                           Check(relative, False, f"SHA-256 is not the crate's {expected[:12]}…"))
     for case in source.cases:
@@ -203,7 +209,7 @@ def check_hashes(source: Source) -> list[Check]:
             continue
         check = _case_hash(case, sha[case.relative])
         listed = source.listed.get(case.relative)
-        if check.ok and listed is not None and listed[1] != sha[case.relative]:
+        if check.ok and listed is not None and listed[1] is not None and listed[1] != sha[case.relative]:
             check = Check(case.relative, False, f"SHA-256 is not the crate's {listed[1][:12]}…")
         checks.append(check)
     return checks
