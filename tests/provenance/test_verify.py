@@ -66,12 +66,13 @@ def test_results_without_a_crate_are_checked_against_their_run_records(small_run
 
 
 def test_a_rerun_that_differs_fails(small_run, capsys):
-    record_path = small_run / "results" / CASE.replace(".nc", ".json")
-    record = json.loads(record_path.read_text())
-    record["tracking"]["row"]["data_sha256"] = "0" * 64  # as if the run had computed other numbers
-    record_path.write_text(json.dumps(record))
+    for record_path in (small_run / "results" / "runs").rglob("*.json"):  # as if the run had computed other numbers
+        record = json.loads(record_path.read_text())
+        record["tracking"]["row"]["data_sha256"] = "0" * 64
+        record_path.write_text(json.dumps(record))
     status, out = verify(capsys, small_run / "results", "--sample", "1")
-    assert status == 1 and f"DIFFERS {CASE}" in out, out
+    assert status == 1 and "re-run: 2 cases in this environment, 0 match, 2 differ" in out, out
+    assert out.count("DIFFERS runs/") == 2 and "is not the record's 000000000000" in out, out
 
 
 def test_a_missing_checksum_is_reported(small_run, capsys):

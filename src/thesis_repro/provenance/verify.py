@@ -222,13 +222,15 @@ def check_hashes(source: Source) -> list[Check]:
 
 def sample(cases: list[Case], size: int | None) -> list[Case]:
     """The cases to re-run: every one for ``size`` None; else one per (design type, fidelity),
-    the fewest RK4 steps of each first, round robin over the groups up to ``size`` (at least one
+    the fewest RK4 steps of each first (a diverged case, whose re-run checks only its divergence
+    step, after the cases that ran to the end), round robin over the groups up to ``size`` (at least one
     per group)."""
     runnable = [c for c in cases if c.record.get("status") in ("ok", "diverged") and c.row.get("config_json")]
     if size is None:
         return runnable
     groups = defaultdict(list)
-    for case in sorted(runnable, key=lambda c: (c.record.get("n_steps") or c.row.get("n_steps") or 0, c.relative)):
+    for case in sorted(runnable, key=lambda c: (c.record.get("status") != "ok",  # a diverged case only if no other
+                                                c.record.get("n_steps") or c.row.get("n_steps") or 0, c.relative)):
         groups[(case.case["absorber"]["type"], case.case["fidelity"])].append(case)
     chosen, rank = [], 0
     while len(chosen) < max(size, len(groups)) and any(rank < len(g) for g in groups.values()):
