@@ -71,8 +71,11 @@ def test_a_rerun_that_differs_fails(small_run, capsys):
         record["tracking"]["row"]["data_sha256"] = "0" * 64
         record_path.write_text(json.dumps(record))
     status, out = verify(capsys, small_run / "results", "--sample", "1")
-    assert status == 1 and "re-run: 2 cases in this environment, 0 match, 2 differ" in out, out
-    assert out.count("DIFFERS runs/") == 2 and "is not the record's 000000000000" in out, out
+    # the thesis case must match its record bit for bit; the corrected one passes within the
+    # tolerance of the file's data (identical here), whatever its record's hash says
+    assert status == 1 and "re-run: 2 cases in this environment, 1 match, 1 differ" in out, out
+    assert "DIFFERS runs/thesis/ideal_10/" in out and "is not the record's 000000000000" in out, out
+    assert "match   runs/corrected/ideal_10/" in out and "re-run within 1e-09" in out, out
 
 
 def test_a_missing_checksum_is_reported(small_run, capsys):

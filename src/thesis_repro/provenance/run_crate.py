@@ -123,6 +123,11 @@ def _diff_summary(results_dir: Path) -> str:
            f"{document.get('tolerance')}); " + "; ".join(parts)
 
 
+def _one_or_many(values: list):
+    """A property's value as RO-Crate 1.1 recommends it: a single value, not a singleton list."""
+    return values[0] if len(values) == 1 else values
+
+
 def _person(crate: ROCrate, agent: str | None, agent_id: str | None) -> ContextEntity:
     name = agent or getpass.getuser()
     return crate.add(ContextEntity(crate, agent_id or f"#agent-{name}", properties={"@type": "Person", "name": name}))
@@ -265,14 +270,14 @@ def build_run_crate(results_dir: Path | str, output: Path | str | None = None, i
             "@type": "CreateAction", "name": f"job {index}: rule {job.rule}",
             "description": _job_description(job, cases), "instrument": tools[job.rule], "agent": person,
             "startTime": job.start, "endTime": job.end, "actionStatus": COMPLETED,
-            "object": config_file, "result": [entities[o] for o in job.outputs if o in entities]}))
+            "object": config_file, "result": _one_or_many([entities[o] for o in job.outputs if o in entities])}))
         job_actions.append(action)
         controls.append(crate.add(ContextEntity(crate, f"#control-{index}", properties={
             "@type": "ControlAction", "name": f"orchestrate job {index} (rule {job.rule})",
             "instrument": steps[job.rule], "object": action,
             "actionStatus": COMPLETED})))
-    workflow["hasPart"] = list(tools.values())  # the tools it orchestrated (its files are the crate's parts)
-    workflow["step"] = list(steps.values())
+    workflow["hasPart"] = _one_or_many(list(tools.values()))  # the tools it orchestrated (its files: the crate's)
+    workflow["step"] = _one_or_many(list(steps.values()))
 
     diff = crate.add(ContextEntity(crate, "#diff-summary", properties={
         "@type": "PropertyValue", "name": "diff against the published tables", "value": _diff_summary(results_dir)}))
@@ -288,7 +293,8 @@ def build_run_crate(results_dir: Path | str, output: Path | str | None = None, i
         "object": config_file, "result": [*entities.values(), diff]}))
     organize = crate.add(ContextEntity(crate, "#orchestration", properties={
         "@type": "OrganizeAction", "name": "the Snakemake orchestration of the run", "instrument": engine,
-        "agent": person, "object": controls, "result": run, "startTime": run["startTime"], "endTime": run["endTime"]}))
+        "agent": person, "object": _one_or_many(controls), "result": run, "startTime": run["startTime"],
+        "endTime": run["endTime"]}))
     for entity in (project.THESIS, *project.THESIS_PEOPLE, *project.AUTHORS):
         crate.add(ContextEntity(crate, entity["@id"], properties={k: v for k, v in entity.items() if k != "@id"}))
     crate.add(ContextEntity(crate, project.LICENSE_ID, properties={"@type": "CreativeWork",
