@@ -355,13 +355,14 @@ def diff_job(snakemake_config: dict, markdown: str, json_path: str, log_path: st
     guarded_job(log_path, work)
 
 
-def crate_job(snakemake_config: dict, output: str, skip: list[str], log_path: str) -> None:
+def crate_job(snakemake_config: dict, output: str, skip: list[str], repository: str, log_path: str) -> None:
     """The run crate of the results directory that holds ``output`` (its
     ``{results}/ro-crate-metadata.json``), written in place; ``skip``: the job's own log and
-    benchmark (relative to the results directory), which are not finished while it runs."""
+    benchmark (relative to the results directory), which are not finished while it runs;
+    ``repository``: the checkout whose Snakefile runs (``workflow.basedir``)."""
 
     def work():
-        summary = build_run_crate(Path(output).parent, skip=tuple(skip))
+        summary = build_run_crate(Path(output).parent, skip=tuple(skip), repository=repository)
         logger.info("%s", f"wrote {output}: {summary.jobs} jobs, {summary.files} files "
                           f"({summary.recorded_hashes} hashes from their run records)")
 

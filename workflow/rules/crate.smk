@@ -20,6 +20,7 @@ rule run_crate:
     params:
         # the crate job's own log and benchmark are written while (after) it runs: not in the crate
         skip=["logs/crate.log", "benchmarks/crate.tsv"],
+        repository=workflow.basedir,  # the checkout whose Snakefile runs: the workflow the crate describes
     threads: 1
     resources:
         mem_mb=1000,
