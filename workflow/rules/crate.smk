@@ -19,7 +19,7 @@ rule run_crate:
         RUN_CRATE,
     params:
         # the crate job's own log and benchmark are written while (after) it runs: not in the crate
-        skip=["logs/crate.log", "benchmarks/crate.tsv"],
+        skip=[os.path.relpath(CRATE_LOG, RESULTS), os.path.relpath(CRATE_BENCHMARK, RESULTS)],
         repository=workflow.basedir,  # the checkout whose Snakefile runs: the workflow the crate describes
     threads: 1
     resources:

@@ -1,8 +1,9 @@
 """A reproduction as a Workflow Run Crate (Provenance Run Crate 0.5, docs/provenance.md).
 
 The crate of a results directory describes the workflow (the Snakefile and every rule file and
-job script, copied into ``workflow/``), the configuration it ran with (``workflow/configuration.json``,
-the invocation's effective configuration), the software and its exact versions (the lock file,
+job script, copied into ``workflow/``), the configuration it ran with (``configuration.json`` in
+the crate's ``workflow`` folder, the invocation's effective configuration), the software and
+its exact versions (the lock file,
 one SoftwareApplication per pinned package), the host, the diff's summary, one action per
 Snakemake job (its rule, start and end, the cases it simulated, its output files) and every
 output file of the results directory as a data entity with its size and SHA-256
