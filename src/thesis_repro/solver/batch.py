@@ -14,13 +14,19 @@ How cases become lanes and batches (:func:`plan`):
 * **Batches** share the time base and the excitation switches: working dtype, moment
   truncation, time drift, first-stage zero force, dt, t_start, the sampling grid
   (sample_every, sample_offset), the force parameters (listing π) and the firing scheme.
-* **Structures.** Within a batch every lane has the same chain length; lanes with
-  different extra DOFs or coupling elements are padded to the union structure
-  (``mix="pad"``: an extra DOF of inertia 1 that nothing drives stays at rest, a coupling
-  with zero coefficients adds ±0) or batched per structure (``mix="structure"``).
+* **Families.** Lanes of one working dtype, moment truncation, chain length and piston
+  points form a *family* (:func:`family_key`) and share ONE compiled kernel
+  (:func:`family_spec`), whatever their speeds and time bases: lanes with different extra
+  DOFs or coupling elements are padded to the family's union structure (``mix="pad"``: an
+  extra DOF of inertia 1 that nothing drives stays at rest, a coupling with zero
+  coefficients adds ±0) or form families per structure (``mix="structure"``); coefficients
+  that every lane of the family shares are baked in. A batch's specialisation therefore
+  depends on its family, never on which lanes share the batch.
 * **Lane count** is one of :data:`LANE_COUNTS` (each a compiled specialisation), the
-  smallest that holds the group or the largest, chunks sorted by speed and run length so
-  that lanes of one speed share the forces and lanes of one batch end together.
+  smallest that holds the family's largest group or the largest; each group (one time
+  base) is sorted by speed and run length and cut into the fewest batches of about equal
+  size (:func:`chunks`), so that lanes of one speed share the forces, lanes of one batch
+  end together and no lane runs alone in a wide kernel.
 """
 
 from __future__ import annotations
@@ -107,16 +113,9 @@ def lane_slots(inputs: KernelInputs, n_dof: int, couplings: tuple) -> np.ndarray
     return np.concatenate([inputs.chain.astype(np.float64).ravel(), inertia, coef.ravel()])
 
 
-def plan(cases, initial_positions=None, *, lanes=None, mix="pad", division="exact", bake=True):
-    """Group cases into lanes and batches (see the module docstring).
-
-    ``lanes``: lane count of every batch (one of :data:`LANE_COUNTS`), default the smallest
-    that holds the group, at most 16 (float32) or 8 (float64): measured best, NOTES.md.
-    ``mix``: ``"pad"`` or ``"structure"``. ``division``: ``"exact"`` (bit-identical to the
-    single-case kernel in both dtypes) or, float64 only, ``"reciprocal"``. ``bake``: share
-    constant coefficients as compiled constants (True) or read every coefficient per lane.
-    Returns (batches, inputs per case).
-    """
+def _trajectories(cases, initial_positions):
+    """The lanes of ``cases``: one :class:`Lane` per trajectory (cases that differ only in their
+    output window, from the same initial positions, share one); and the inputs of every case."""
     built = [kernel_inputs(case) for case in cases]
     inputs = [item for item, _ in built]
     initial_positions = initial_positions or [None] * len(cases)
@@ -129,44 +128,115 @@ def plan(cases, initial_positions=None, *, lanes=None, mix="pad", division="exac
         if key not in trajectories:
             trajectories[key] = Lane(item, assembly, start, [])
         trajectories[key].members.append(index)
-    groups = OrderedDict()
-    for lane in trajectories.values():
-        item = lane.inputs
-        structure = (item.n_points,) if mix == "pad" else (item.n_points, item.n_dof, item.coupling_rows)
-        groups.setdefault((item.time_base, structure), []).append(lane)
+    return list(trajectories.values()), inputs
+
+
+def pistons(item: KernelInputs) -> tuple[tuple[int, ...], np.ndarray]:
+    """The chain points a piston loads, in increasing order, and the firing phase [rad] of each
+    (the lane's pairs reordered): the generated code is the same for every firing order, and
+    each point still sees its own piston's force, computed alike."""
+    order = np.argsort(item.piston_points, kind="stable")
+    return tuple(int(p) for p in np.asarray(item.piston_points)[order]), np.asarray(item.phases)[order]
+
+
+def family_key(item: KernelInputs, mix: str = "pad") -> tuple:
+    """What the generated code of a lane structurally needs (its kernel *family*): working
+    dtype, moment truncation, chain points, piston points, and with ``mix="structure"`` also
+    its DOFs and coupling elements. Lanes of one family share one compiled kernel, whatever
+    their speeds, time bases or coefficient values."""
+    structure = () if mix == "pad" else (item.n_dof, item.coupling_rows)
+    return (item.time_base[0], item.time_base[1], item.n_points, pistons(item)[0], structure)
+
+
+def lane_width(float32: bool, n_lanes: int, lanes=None) -> int:
+    """The lane count of a family's kernel: ``lanes`` if given, else the smallest of
+    :data:`LANE_COUNTS` that holds ``n_lanes``, at most 16 (float32) or 8 (float64): measured
+    best (NOTES.md): float64 beyond 8 lanes leaves L1."""
+    widest = 16 if float32 else 8
+    return lanes or next((c for c in LANE_COUNTS if c >= n_lanes and c <= widest), widest)
+
+
+def family_spec(lanes: list, width: int, *, division: str = "exact", bake: bool = True) -> kernel.Spec:
+    """The kernel specification of a family's ``lanes`` (all of the family, whichever batch they
+    run in): the union structure of the lanes (extra DOFs, coupling elements in an order that
+    keeps each lane's own), every coefficient that ALL of them share baked as a constant
+    (outside the absorber region, :func:`_absorber_region`; a family of one lane reads every
+    coefficient per lane), the forces shared when they all run at one speed. So the
+    specialisation depends on the family, never on how its lanes are split into batches."""
+    first = lanes[0].inputs
+    float32 = bool(first.time_base[0])
+    n = first.n_points
+    n_dof = max(ln.inputs.n_dof for ln in lanes)
+    couplings = _merge_couplings([ln.inputs.coupling_rows for ln in lanes])
+    values = np.array([lane_slots(ln.inputs, n_dof, couplings) for ln in lanes])
+    n_base = int(first.case["model"]["shaft"]["n_points"])
+    # a family of one reads every coefficient per lane: one compiled kernel per structure,
+    # not one per set of values (tests and single runs change the model freely)
+    baked = bake and len(lanes) > 1
+    region = _absorber_region(n_base, n, n_dof, len(couplings)) if baked else None
+    slots = []
+    for index in range(values.shape[1]):
+        column = values[:, index]
+        if baked and index not in region and bool(np.all(column == column[0])):
+            slots.append(("c", float(column[0])))
+        else:
+            slots.append(("l",))
+    return kernel.Spec(float32=float32, lanes=width, n_points=n, n_dof=n_dof, integer_moments=bool(first.time_base[1]),
+                       division=division if not float32 or division != "reciprocal" else "exact",
+                       shared_force=len({float(ln.inputs.speed) for ln in lanes}) == 1,
+                       piston_points=pistons(first)[0], couplings=couplings,
+                       slots=tuple(slots))
+
+
+def chunks(members: list, width: int) -> list[list]:
+    """``members`` (in order) in the fewest chunks of at most ``width``, of about equal size (so
+    that no lane runs alone in a wide kernel when the group does not fill its last chunk)."""
+    parts = -(-len(members) // width)
+    return [members[k * len(members) // parts:(k + 1) * len(members) // parts] for k in range(parts)]
+
+
+def lane_order(lane: Lane, inputs) -> tuple:
+    """Sort key of a lane in its group: speed [rev/min], then the last step of its windows, so
+    that lanes of one speed share the forces and lanes of one batch end together."""
+    return (float(lane.inputs.speed), max(inputs[m].window[4] for m in lane.members))
+
+
+def plan(cases, initial_positions=None, *, lanes=None, mix="pad", division="exact", bake=True, spec=None):
+    """Group cases into lanes and batches (see the module docstring).
+
+    ``lanes``: lane count of every batch (one of :data:`LANE_COUNTS`), default
+    :func:`lane_width` of the largest group of a family. ``mix``: ``"pad"`` or ``"structure"``
+    (:func:`family_key`). ``division``: ``"exact"`` (bit-identical to the single-case kernel in
+    both dtypes) or, float64 only, ``"reciprocal"``. ``bake``: share constant coefficients as
+    compiled constants (True) or read every coefficient per lane. ``spec``: run every case in
+    batches of this specification (:func:`family_spec` of a larger family, e.g. the workflow's
+    plan: :mod:`thesis_repro.scheduling`); its lanes must hold the cases' lanes.
+    Returns (batches, inputs per case).
+    """
+    trajectories, inputs = _trajectories(cases, initial_positions)
+    families = OrderedDict()
+    for lane in trajectories:
+        families.setdefault(family_key(lane.inputs, mix), []).append(lane)
     batches = []
-    for (shared, _), members in groups.items():
-        float32 = shared[0]
-        members.sort(key=lambda ln: (float(ln.inputs.speed), max(inputs[m].window[4] for m in ln.members)))
-        widest = 16 if float32 else 8     # measured best (NOTES.md): float64 beyond 8 lanes leaves L1
-        width = lanes or next((c for c in LANE_COUNTS if c >= len(members) and c <= widest), widest)
-        for start in range(0, len(members), width):
-            chunk = members[start:start + width]
-            n = chunk[0].inputs.n_points
-            n_dof = max(ln.inputs.n_dof for ln in chunk)
-            couplings = _merge_couplings([ln.inputs.coupling_rows for ln in chunk])
-            values = np.array([lane_slots(ln.inputs, n_dof, couplings) for ln in chunk])
-            n_base = int(chunk[0].inputs.case["model"]["shaft"]["n_points"])
-            # a batch of one reads every coefficient per lane: one compiled kernel per structure,
-            # not one per set of values (tests and single runs change the model freely)
-            baked = bake and len(chunk) > 1
-            region = _absorber_region(n_base, n, n_dof, len(couplings)) if baked else None
-            slots = []
-            for index in range(values.shape[1]):
-                column = values[:, index]
-                same = bool(np.all(column == column[0]))
-                if baked and same and index not in region:
-                    slots.append(("c", float(column[0])))
-                else:
-                    slots.append(("l",))
-            speeds = {float(ln.inputs.speed) for ln in chunk}
-            first = chunk[0].inputs
-            spec = kernel.Spec(float32=float32, lanes=width, n_points=n, n_dof=n_dof,
-                               integer_moments=shared[1], division=division if not float32 or division != "reciprocal"
-                               else "exact", shared_force=len(speeds) == 1,
-                               piston_points=tuple(int(p) for p in first.piston_points), couplings=couplings,
-                               slots=tuple(slots))
-            batches.append(Batch(spec=spec, lanes=chunk, n_points=n, n_dof=n_dof, couplings=couplings))
+    for members in families.values():
+        groups = OrderedDict()   # lanes of one batch share the time base (dt, switches, sampling, excitation)
+        for lane in members:
+            groups.setdefault(lane.inputs.time_base, []).append(lane)
+        if spec is not None:
+            item = members[0].inputs
+            if (spec.float32, spec.integer_moments, spec.n_points, spec.piston_points) != (
+                    bool(item.time_base[0]), bool(item.time_base[1]), item.n_points, pistons(item)[0]):
+                raise ValueError(f"{item.case['design']} at {item.case['rpm']} rev/min does not run in kernels of "
+                                 f"this specification ({kernel.spec_hash(spec)})")
+            family = spec
+        else:
+            width = lane_width(bool(members[0].inputs.time_base[0]), max(map(len, groups.values())), lanes)
+            family = family_spec(members, width, division=division, bake=bake)
+        for group in groups.values():
+            group.sort(key=lambda ln: lane_order(ln, inputs))
+            for chunk in chunks(group, family.lanes):
+                batches.append(Batch(spec=family, lanes=chunk, n_points=family.n_points, n_dof=family.n_dof,
+                                     couplings=family.couplings))
     return batches, inputs
 
 
@@ -214,13 +284,14 @@ def run_batch(batch: Batch, inputs) -> list:
     out_u = np.zeros((len(windows), spec.n_dof), dtype=dtype)
     # generate and compile (or load from the cache) outside the timing: one step on copies
     compile_start = wallclock.perf_counter()
-    kernel.integrate(spec, buffer.copy(), group_of_lane, group_speed, first.phases, first.force_params, settings,
+    phases = pistons(first)[1]
+    kernel.integrate(spec, buffer.copy(), group_of_lane, group_speed, phases, first.force_params, settings,
                      lane_limit2, [window._replace(max_steps=1) for window in windows], out_positions.copy(),
                      out_time.copy(), out_step.copy(), out_q.copy(), out_u.copy())
     COMPILE_SECONDS.append(wallclock.perf_counter() - compile_start)
     start = wallclock.perf_counter()
     status, recorded, steps, batch_steps = kernel.integrate(
-        spec, buffer, group_of_lane, group_speed, first.phases, first.force_params, settings, lane_limit2,
+        spec, buffer, group_of_lane, group_speed, phases, first.force_params, settings, lane_limit2,
         windows, out_positions, out_time, out_step, out_q, out_u)
     wall = (wallclock.perf_counter() - start) / len(batch.lanes)
     results = []

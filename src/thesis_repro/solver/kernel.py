@@ -50,6 +50,8 @@ diverged lane from zero) without affecting any other lane.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import importlib.util
 import os
@@ -646,6 +648,24 @@ def compiled_kernel(spec: Spec):
     return module.run
 
 
+@contextlib.contextmanager
+def compile_lock(spec: Spec):
+    """Hold the kernel cache's lock of ``spec`` (``batched_{hash}.lock`` beside its source) while
+    the block runs: the first process to call a specialisation compiles it and writes numba's
+    cache, the others wait for the lock and then load the machine code instead of compiling
+    it again (:func:`integrate` holds it around a process's first call of each kernel)."""
+    with open(cache_dir() / f"batched_{spec_hash(spec)}.lock", "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+#: Spec hashes whose kernel this process has called (compiled or loaded its machine code).
+_CALLED: set[str] = set()
+
+
 def integrate(spec: Spec, buffer, group_of_lane, group_speed, phases, force_params, settings: Settings,
               lane_limit2, windows, out_positions, out_time, out_step, out_q, out_u):
     """Integrate a batch of ``spec.lanes`` lanes with fixed-step RK4, the listing's stage structure.
@@ -679,7 +699,6 @@ def integrate(spec: Spec, buffer, group_of_lane, group_speed, phases, force_para
     Returns ``(status, n_recorded, n_steps, batch_steps)``: int64 arrays over the windows
     and the number of steps the batch took.
     """
-    run = compiled_kernel(spec)
     n_windows = len(windows)
     dtype = np.float32 if spec.float32 else np.float64
     w_lane = np.array([w.lane for w in windows], dtype=np.int64)
@@ -693,10 +712,14 @@ def integrate(spec: Spec, buffer, group_of_lane, group_speed, phases, force_para
     w_status = np.full(n_windows, STATUS_RUNNING, dtype=np.int64)
     w_steps = np.full(n_windows, -1, dtype=np.int64)
     s = settings
-    batch_steps = run(buffer, group_of_lane, group_speed, phases, force_params, s.dt, s.half, s.two, s.six,
-                      s.t_start, s.sixty, s.dt_exact, s.t_start_exact, s.time_drift, s.first_stage_zero_force,
-                      s.sample_every, s.sample_offset, lane_limit2, w_lane, w_tskip, w_tend, w_first, w_n, w_max,
-                      w_out, w_rec, w_status, w_steps, out_positions, out_time, out_step, out_q, out_u)
+    key = spec_hash(spec)
+    with compile_lock(spec) if key not in _CALLED else contextlib.nullcontext():
+        run = compiled_kernel(spec)  # under the lock: the source is written (its mtime keys numba's cache) once
+        _CALLED.add(key)
+        batch_steps = run(buffer, group_of_lane, group_speed, phases, force_params, s.dt, s.half, s.two, s.six,
+                          s.t_start, s.sixty, s.dt_exact, s.t_start_exact, s.time_drift, s.first_stage_zero_force,
+                          s.sample_every, s.sample_offset, lane_limit2, w_lane, w_tskip, w_tend, w_first, w_n, w_max,
+                          w_out, w_rec, w_status, w_steps, out_positions, out_time, out_step, out_q, out_u)
     return w_status, w_rec, w_steps, batch_steps
 
 

@@ -14,20 +14,26 @@ from thesis_repro.solver.batch import plan, run_batch
 from thesis_repro.solver.result import SimulationResult
 
 
-def simulate_many(cases, initial_positions=None, **options) -> list:
+def simulate_many(cases, initial_positions=None, *, batches=None, **options) -> list:
     """Integrate every case; returns one :class:`SimulationResult` per case, in order.
 
     A diverged case does not stop the others: its result has ``status == "diverged"``,
     ``n_steps`` the step at which the state turned non-finite or exceeded
     ``solver.amplitude_limit``, and the samples recorded before. ``options`` go to :func:`plan`.
-    ``wall_time_s`` is the batch's wall time shared among its lanes (so ``us_per_step`` is
-    per case-step).
+    ``batches`` (optional): the lane batches planned elsewhere, ``(spec, case indices)`` each
+    (the workflow's plan, :mod:`thesis_repro.scheduling`): the cases of each run in kernels of
+    its ``spec``. ``wall_time_s`` is the batch's wall time shared among its lanes (so
+    ``us_per_step`` is per case-step).
     """
-    batches, inputs = plan(cases, initial_positions, **options)
     results = [None] * len(cases)
-    for batch in batches:
-        for member, result in run_batch(batch, inputs):
-            results[member] = result
+    groups = [(None, list(range(len(cases))))] if batches is None else batches
+    for spec, members in groups:
+        planned, inputs = plan([cases[m] for m in members],
+                               None if initial_positions is None else [initial_positions[m] for m in members],
+                               spec=spec, **options)
+        for batch in planned:
+            for member, result in run_batch(batch, inputs):
+                results[members[member]] = result
     return results
 
 

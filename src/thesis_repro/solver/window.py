@@ -14,6 +14,7 @@ admissible speeds [rev/min].
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -131,6 +132,14 @@ def _exact_clock_fill(settings: ClockSettings, options: ClockOptions, dt: float,
     return recorded, first, (last_sample if recorded == count else stop), needed
 
 
+@functools.lru_cache(maxsize=4096)
+def _replayed(settings: ClockSettings, options: ClockOptions) -> tuple[int, int, int, float]:
+    """:func:`replay_clock` once per distinct clock: the workflow's cases share a few dozen
+    (the designs of one speed and fidelity run one clock), and a replay is up to millions of steps."""
+    recorded, first, last, before = replay_clock(settings, options)
+    return int(recorded), int(first), int(last), float(before)
+
+
 def window_fill(case: dict, until_filled: bool = False) -> WindowFill:
     """The output window the kernel will record for ``case`` (an effective case configuration).
 
@@ -144,11 +153,11 @@ def window_fill(case: dict, until_filled: bool = False) -> WindowFill:
         recorded, first, last, needed = _exact_clock_fill(settings, options, float(solver["dt"]),
                                                           float(solver["t_start"]), dtype)
         return WindowFill(options.n_samples, recorded, first, last, needed)
-    recorded, first, last, _ = replay_clock(settings, options)
+    recorded, first, last, _ = _replayed(settings, options)
     needed = math.nan
     if until_filled:
-        endless = replay_clock(settings._replace(t_end=np.dtype(dtype).type(np.inf)),
-                               options._replace(max_steps=MAX_STEPS))
+        endless = _replayed(settings._replace(t_end=np.dtype(dtype).type(np.inf)),
+                            options._replace(max_steps=MAX_STEPS))
         needed = float(endless[3]) if int(endless[0]) == options.n_samples else math.inf
     return WindowFill(options.n_samples, int(recorded), int(first), int(last), needed)
 
