@@ -331,11 +331,11 @@
 
 # ---------------------------------------------------------------- scheduling, tracking, studies
 - id: scheduling-split-by-file
-  file: scheduling.py
-  find: "trajectories.setdefault(trajectory_key(cases[file]), []).append(file)"
-  replace: "trajectories.setdefault(file, []).append(file)"
-  tests: [tests/scheduling/test_batches.py::test_no_trajectory_is_split_between_two_jobs]
-  why: a split job group cuts a trajectory's windows apart, so two jobs integrate it twice
+  file: solver/batch.py
+  find: "key = (trajectory_key(item.case), None if start is None else tuple(start.tolist()))"
+  replace: "key = (index, None if start is None else tuple(start.tolist()))"
+  tests: [tests/scheduling/test_batches.py::test_a_job_runs_full_lane_batches_of_one_family_across_speeds_and_designs]
+  why: every case its own lane cuts a trajectory's windows apart, so it is integrated once per window
 - id: integrations-ignore-the-job
   file: execution.py
   find: "jobs_of.setdefault(key, set()).add((run[\"invocation_id\"], run[\"hostname\"], run[\"pid\"], run[\"slurm_job_id\"]))"

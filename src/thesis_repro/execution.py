@@ -40,7 +40,7 @@ def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=No
 
 
 def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records: bool = False,
-              allow_incomplete: bool = False) -> list[Path]:
+              allow_incomplete: bool = False, batches=None, summarise=None) -> list[Path]:
     """Simulate the cases of one job together (:func:`thesis_repro.solver.simulate.simulate_many`:
     lane batches, one trajectory for cases that differ only in their window) and write each one
     atomically to the matching output path.
@@ -51,6 +51,12 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
     ``store`` (:class:`thesis_repro.storage.tracking.Store`, e.g. the one
     ``$THESIS_REPRO_TRACKING_DB`` names for a local run) each case is recorded in it, with its
     status, timings, output hash and band statistics.
+
+    ``batches``: the lane batches planned by the workflow's head, ``(spec, case indices)`` each
+    (:func:`thesis_repro.solver.simulate.simulate_many`); default: planned here. ``summarise``
+    (with ``records``): ``summarise(index, dataset)`` of each case file's dataset as it is
+    written, a dict added to the case's run record (the workflow's band statistics, so that
+    its tables need not read the case files again).
 
     Without ``records`` a diverged case raises :class:`~thesis_repro.errors.DivergenceError`
     and writes nothing. With ``records`` (the workflow) every case also gets its run record
@@ -73,10 +79,17 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
     start = time.perf_counter()
     logger.info("simulating %d case(s) together (lane batches) ...", len(cases))
     compiled = len(COMPILE_SECONDS)
-    results = simulate_many(cases)  # one integration per trajectory, lanes batched
+    results = simulate_many(cases, batches=batches)  # one integration per trajectory, lanes batched
     compile_s = sum(COMPILE_SECONDS[compiled:])
-    logger.info("integrated %d case(s) in %.1f s (+ %.1f s compiling or loading the kernels)", len(cases),
-                time.perf_counter() - start - compile_s, compile_s)
+    integrating = time.perf_counter() - start - compile_s
+    lane_steps: dict[str, int] = {}  # RK4 steps of each trajectory (its longest window)
+    for case, result in zip(cases, results, strict=True):
+        key = trajectory_key(case)
+        lane_steps[key] = max(lane_steps.get(key, 0), result.n_steps)
+    case_steps = sum(lane_steps.values())
+    logger.info("integrated %d case(s), %d trajectories, %d case-steps (%.3f us per case-step) in %.1f s "
+                "(+ %.1f s compiling or loading the kernels)", len(cases), len(lane_steps), case_steps,
+                integrating / max(case_steps, 1) * 1e6, integrating, compile_s)
     written = []
     noted: set[tuple[str, str, str]] = set()  # each design change is said once per call
     for index, (case, output, result) in enumerate(zip(cases, outputs, results, strict=True), start=1):
@@ -90,16 +103,19 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
                         f"{label}: the run ended with {len(result.step)} of {case['solver']['n_samples']} samples "
                         f"of its output window ({result.status}); nothing written")
                 dataset = result_dataset(result, case, allow_incomplete=allow_incomplete)
+                summary = summarise(index - 1, dataset) if records and summarise else {}
                 run.measured(result, dataset)
                 write_atomic(dataset, output)
                 run.written(output)
         except DivergenceError as error:
             if not records:
                 raise
-            write_atomic(diverged_dataset(case, error), output)
+            dataset = diverged_dataset(case, error)
+            write_atomic(dataset, output)
+            summary = summarise(index - 1, dataset) if summarise else {}
             write_run_record(record_path(output), case, "diverged", netcdf=Path(output).name, error=str(error),
                              step=error.step, time_s=error.time_s, t_skip=case["solver"]["t_skip"],
-                             tracking=run.record())
+                             tracking=run.record(), **summary)
             logger.warning("%s: DIVERGED: %s; status-only case file written", label, error)
             written.append(Path(output))
             continue
@@ -111,7 +127,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
                              n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
-                             tracking=run.record())
+                             tracking=run.record(), **summary)
         logger.info("%s: %d steps, kernel %.1f s (%.3f us/step) -> %s%s", label, result.n_steps, result.wall_time_s,
                     result.us_per_step, output,
                     "" if result.status == "ok" else f" [{result.status}: {len(result.step)} samples]")

@@ -1,4 +1,4 @@
-"""Which cases each simulation job of the workflow runs: batches of one fidelity and speed.
+"""Which cases each simulation job of the workflow runs: full lane batches of one kernel family.
 
 Every case the workflow simulates is listed once, by its case file relative to the results
 directory (:func:`workflow_cases`): the plain runs (``runs/{fidelity}/{design}/{rpm}.nc``), the
@@ -6,19 +6,24 @@ variant runs of the published tables (``runs/{fidelity}/{design}/{variant}/{rpm}
 :mod:`thesis_repro.reproduction.run_plan`) and the cases of the quirk ablation
 (``ablation/{switch}/runs/…``, :mod:`thesis_repro.studies.ablation`).
 
-:func:`case_batches` groups them by (fidelity, speed) — every design, variant and ablation case
-at one speed in one job, which the lane-batched solver integrates together
-(:func:`thesis_repro.execution.solve_cases`) — and splits a group only when it holds more than
-``max_cases_per_job`` cases (into about equal parts, never splitting the output windows of one
-trajectory, so that no trajectory is integrated twice). A job then carries enough work for its start-up
-(a few seconds locally, more under Slurm: docs/cluster.md) to be a small fraction, and the
-number of jobs follows from the batch size. Outputs stay one NetCDF file and run record per case.
+:func:`case_batches` plans them once, in the workflow's head: the lane batches of
+:func:`thesis_repro.solver.batch.plan` over ALL cases — lanes of one kernel family (working
+dtype, moment truncation, chain length: one compiled specialisation) packed across speeds,
+designs, variants and ablation cases, each time base cut into the fewest batches of about
+equal size, so that no lane runs alone or in a near-empty batch — and then the jobs: the
+batches of each family shared among about ``2 × cores`` jobs in all (in proportion to the
+family's expected RK4 steps, each job at most about ``max_cases_per_job`` cases: the
+profiles set it), longest batch first to the least loaded job. A job then carries enough
+work for its start-up (a few seconds locally, more under Slurm: docs/cluster.md) to be a
+small fraction, and no trajectory is integrated twice (a lane is one trajectory, its
+windows whole).
 
-A batch is identified by its rule name; the job rebuilds the batches from the same
-configuration and runs the one named (:func:`batch_named`), so no case list travels through the
-rule's parameters. The rule's ``params`` carry only the :attr:`CaseBatch.fingerprint` of the
-whole (fidelity, speed) group: a changed case configuration re-runs its group, while a changed
-batch size (another profile) re-runs nothing.
+The plan travels to the job in its rule's ``params`` (:class:`JobPlan`: the case
+configurations and the kernel batches), so a job never re-plans the workflow; Snakemake
+leaves such an object out of its parameter comparison. The rule's ``params`` also carry the
+:attr:`CaseBatch.fingerprint` of the job's whole family: a changed case configuration re-runs
+the family's jobs, while another batch size or core count (another profile) re-runs nothing.
+Outputs stay one NetCDF file and run record per case.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ from __future__ import annotations
 import hashlib
 import math
 import re
+from dataclasses import dataclass
 from typing import NamedTuple
 
 from thesis_repro.config.case import config_hash
@@ -33,8 +39,10 @@ from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
 from thesis_repro.reproduction.run_plan.plan import RunPlan
 from thesis_repro.reproduction.run_plan.resolution import build_plan
-from thesis_repro.solver.inputs import trajectory_key, window_steps
-from thesis_repro.storage.layout import rpm_label, run_file
+from thesis_repro.solver.batch import plan
+from thesis_repro.solver.inputs import run_end_time, window_steps
+from thesis_repro.solver.kernel import Spec, spec_hash
+from thesis_repro.storage.layout import run_file
 from thesis_repro.studies.ablation import ablated_switches, ablation_directory, ablation_plan
 from thesis_repro.studies.settings import ReportSettings
 
@@ -60,18 +68,40 @@ class WorkflowCases(NamedTuple):
         return [file for file in self.cases if file.startswith(prefix)]
 
 
+class KernelBatch(NamedTuple):
+    """One lane batch of a simulation job: the kernel ``spec`` it runs in
+    (:func:`thesis_repro.solver.batch.family_spec` of its family) and its case ``files``."""
+
+    spec: Spec
+    files: tuple[str, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class JobPlan:
+    """What a simulation job runs, planned by the workflow's head (:func:`case_batches`):
+    its kernel ``batches`` and the effective case configuration of each case file. A plain
+    class, not a tuple: Snakemake compares a rule's parameters of builtin types only, so this
+    plan travels with the job without re-running it when it is packed differently."""
+
+    batches: tuple[KernelBatch, ...]
+    cases: dict
+
+
 class CaseBatch(NamedTuple):
-    """The cases of one simulation job: ``name`` (the rule's name), the ``fidelity`` and speed
-    ``rpm`` [rev/min] they share, their case ``files`` (relative to the results directory), an
-    upper bound of their RK4 ``steps`` (for the job's runtime) and the ``fingerprint`` (SHA-256
-    of every case file and configuration hash of the whole fidelity-and-speed group)."""
+    """The cases of one simulation job: ``name`` (the rule's name), the ``fidelity`` of its
+    cases (``"mixed"`` if several), their case ``files`` (relative to the results directory, in
+    batch order), an upper bound of their RK4 ``steps`` (for the job's runtime), the
+    ``fingerprint`` (SHA-256 of every case file and configuration hash of the job's whole
+    kernel family), its :class:`JobPlan` and its ``work``: the expected steps of its kernel
+    batches (each as long as its longest lane), what the jobs are balanced and ordered by."""
 
     name: str
     fidelity: str
-    rpm: float
     files: tuple[str, ...]
     steps: int
     fingerprint: str
+    plan: JobPlan
+    work: int
 
 
 def workflow_cases(config: dict, settings: ReportSettings) -> WorkflowCases:
@@ -104,40 +134,78 @@ def case_steps(case: dict) -> int:
     return window_steps(case)[1]
 
 
-def case_batches(cases: dict[str, dict], max_cases: int) -> list[CaseBatch]:
-    """The simulation jobs of ``cases`` (case file → configuration): one per fidelity and speed,
-    split into about equal parts of about ``max_cases`` cases at most, each trajectory whole
-    (:func:`_split`: a part may exceed ``max_cases`` by less than one trajectory's windows)."""
+def parallel_jobs(workflow) -> int:
+    """How many jobs a Snakemake ``workflow`` runs at once, for :func:`case_batches`: its cores
+    (``-j``) when it runs its jobs itself; 2 on a cluster executor (where a job's own Snakemake
+    must name the same jobs, whatever its cores: ``max_cases_per_job`` sets the job count) and
+    when the cores are not known."""
+    try:
+        local = workflow.local_exec and not workflow.remote_exec
+        cores = getattr(workflow.global_resources.get("_cores"), "value", None) if local else None
+    except AttributeError:  # another Snakemake's workflow object
+        cores = None
+    return int(min(cores, 64)) if isinstance(cores, int) and cores > 0 else 2
+
+
+def expected_steps(case: dict) -> int:
+    """The RK4 steps ``case`` is expected to run (for balancing, not a bound): to its run end
+    T9 (window ``before_end``), or until its window's last sample after ``t_skip``
+    (``after_skip``: the listing's time drifts little), whichever is first."""
+    _, last = window_steps(case)
+    solver = case["solver"]
+    if solver["window"] == "before_end":
+        return last
+    end = run_end_time(case) / solver["dt"]
+    sampled = max(solver["t_skip"], 0.0) / solver["dt"] + solver["n_samples"] * solver["sample_every"]
+    return int(min(end, sampled)) + 1
+
+
+def case_batches(cases: dict[str, dict], max_cases: int, cores: int = 2) -> list[CaseBatch]:
+    """The simulation jobs of ``cases`` (case file → configuration) for ``cores`` parallel jobs
+    (Snakemake's ``-j``), each at most about ``max_cases`` cases (see the module docstring)."""
     if max_cases < 1:
         raise ConfigError(f"max_cases_per_job: must be an integer >= 1, not {max_cases!r}")
-    groups: dict[tuple[str, float], list[str]] = {}
-    for file, case in cases.items():
-        groups.setdefault((case["fidelity"], float(case["rpm"])), []).append(file)
-    batches = []
-    for (fidelity, rpm), files in sorted(groups.items()):
-        files = sorted(files)
-        fingerprint = hashlib.sha256("\n".join(f"{f} {config_hash(cases[f])}" for f in files).encode()).hexdigest()
-        for part, chunk in enumerate(_split(files, cases, math.ceil(len(files) / max_cases))):
-            name = f"simulate_{_identifier(fidelity)}_{_identifier(rpm_label(rpm))}_{part}"
-            batches.append(CaseBatch(name, fidelity, rpm, chunk, sum(case_steps(cases[f]) for f in chunk),
-                                     fingerprint))
-    return batches
+    files = list(cases)
+    kernel_batches, _ = plan([cases[f] for f in files])
+    families: dict[str, list] = {}
+    for item in kernel_batches:
+        families.setdefault(spec_hash(item.spec), []).append(item)
 
+    def batch_files(item) -> tuple[str, ...]:
+        return tuple(files[m] for lane in item.lanes for m in lane.members)
 
-def _split(files: list[str], cases: dict[str, dict], parts: int) -> list[tuple[str, ...]]:
-    """``files`` in ``parts`` chunks of about equal size, in order, with every trajectory (the
-    cases that differ only in their output window: :func:`~thesis_repro.solver.inputs.trajectory_key`)
-    whole in one chunk, so that no trajectory is integrated by two jobs. A trajectory goes to
-    the chunk where its first file would fall in an even split."""
-    trajectories: dict[str, list[str]] = {}
-    for file in files:
-        trajectories.setdefault(trajectory_key(cases[file]), []).append(file)
-    chunks: list[list[str]] = [[] for _ in range(parts)]
-    placed = 0
-    for members in trajectories.values():
-        chunks[placed * parts // len(files)].extend(members)
-        placed += len(members)
-    return [tuple(chunk) for chunk in chunks if chunk]
+    def batch_cost(item) -> int:  # every lane of a kernel runs as long as its longest
+        return max(expected_steps(cases[files[m]]) for lane in item.lanes for m in lane.members)
+
+    work = {key: sum(map(batch_cost, members)) for key, members in families.items()}
+    total = sum(work.values()) or 1
+    jobs = []
+    for key, members in families.items():
+        family_files = sorted(f for item in members for f in batch_files(item))
+        listing = "\n".join(f"{f} {config_hash(cases[f])}" for f in family_files)
+        fingerprint = hashlib.sha256(listing.encode()).hexdigest()
+        wanted = max(round(2 * max(cores, 1) * work[key] / total), math.ceil(len(family_files) / max_cases), 1)
+        parts: list[list] = [[] for _ in range(min(wanted, len(members)))]
+        loads = [0] * len(parts)
+        for item in sorted(members, key=batch_cost, reverse=True):  # longest first, to the least loaded job
+            part = loads.index(min(loads))
+            parts[part].append(item)
+            loads[part] += batch_cost(item)
+        spec = members[0].spec
+        fidelities = sorted({cases[f]["fidelity"] for f in family_files})
+        fidelity = fidelities[0] if len(fidelities) == 1 else "mixed"
+        kind = f"{'f32' if spec.float32 else 'f64'}{'int' if spec.integer_moments else ''}_{spec.n_points}p"
+        for index, part in enumerate(parts):
+            part.sort(key=lambda item: float(item.lanes[0].inputs.speed))
+            batches = tuple(KernelBatch(item.spec, batch_files(item)) for item in part)
+            job_files = tuple(f for item in batches for f in item.files)
+            name = f"simulate_{_identifier(fidelity)}_{kind}_{index}"
+            jobs.append(CaseBatch(name, fidelity, job_files, sum(case_steps(cases[f]) for f in job_files), fingerprint,
+                                  JobPlan(batches, {f: cases[f] for f in job_files}), sum(map(batch_cost, part))))
+    names = [job.name for job in jobs]
+    if len(set(names)) != len(names):  # two families of one kind (other piston points): number them apart
+        jobs = [job._replace(name=f"{job.name}_{k}") for k, job in enumerate(jobs)]
+    return jobs
 
 
 def batch_named(batches: list[CaseBatch], name: str) -> CaseBatch:
@@ -167,6 +235,14 @@ def runtime_minutes(steps: int) -> int:
     """The runtime [min] to request for a job of ``steps`` RK4 case-steps (Slurm's ``-t``): at
     :data:`RUNTIME_US_PER_STEP` plus :data:`RUNTIME_START_UP_S`, rounded up, at least 5."""
     return max(5, math.ceil((RUNTIME_START_UP_S + steps * RUNTIME_US_PER_STEP * 1e-6) / 60))
+
+
+def batch_priority(batch: CaseBatch, batches: list[CaseBatch]) -> int:
+    """Snakemake's ``priority`` of a simulation job: 1-50 by its :attr:`CaseBatch.work` against
+    the longest job's, so that the longest jobs start first (beside the other rules' jobs, of
+    priority 0) and the last job to finish is a short one."""
+    longest = max(b.work for b in batches) or 1
+    return 1 + round(49 * batch.work / longest)
 
 
 def batch_runtime_minutes(batch: CaseBatch) -> int:

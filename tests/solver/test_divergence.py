@@ -104,9 +104,10 @@ def test_diverging_cases_are_recorded_and_the_workflow_goes_on(tmp_path):
             assert status_file.attrs["diverged_step"] == record["step"]
         statistics = run_statistics(tmp_path / case_file)
         assert statistics.status == "diverged" and all(math.isnan(v) for v in statistics.statistics.values())
-    for fidelity, rpm in ((f, r) for f in wf.FIDELITIES for r in wf.SPEEDS):
-        log = (tmp_path / "results" / "logs" / "simulate" / f"simulate_{fidelity}_{rpm}_0.log").read_text()
-        assert "DIVERGED" in log and STEP_AND_TIME.search(log), log
+    for fidelity in wf.FIDELITIES:  # one job a fidelity: the small workflow's cases fill one lane batch each
+        [log_file] = (tmp_path / "results" / "logs" / "simulate").glob(f"simulate_{fidelity}_*.log")
+        log = log_file.read_text()
+        assert log.count("DIVERGED") == len(wf.SPEEDS) and STEP_AND_TIME.search(log), log
         assert "Traceback" not in log
     store = Store(tmp_path / "results" / "tracking.sqlite")
     runs = store.runs()

@@ -29,7 +29,7 @@ def small_config(tmp_path: Path, **changes) -> Path:
 def test_dry_run_of_the_full_reproduction(tmp_path):
     done = snakemake(tmp_path, "-n")
     assert done.returncode == 0, done.stderr
-    assert "simulate_thesis_1500_0" in done.stdout + done.stderr
+    assert "simulate_thesis_f32int_19p_0" in done.stdout + done.stderr
 
 
 def test_small_workflow_writes_one_file_per_case(tmp_path):

@@ -10,7 +10,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
-from thesis_repro.scheduling import case_batches, case_steps, max_cases_per_job, runtime_minutes, workflow_cases
+from thesis_repro.scheduling import case_batches, case_steps, max_cases_per_job, parallel_jobs, runtime_minutes, workflow_cases
 from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage import tracking
 from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
@@ -25,7 +25,7 @@ try:
     # every case the workflow simulates (plain, the published tables' variants, the ablation),
     # by case file relative to RESULTS, and the jobs that simulate them (thesis_repro.scheduling)
     WORKFLOW_CASES = workflow_cases(SETTINGS, REPORT_SETTINGS)
-    CASE_BATCHES = case_batches(WORKFLOW_CASES.cases, max_cases_per_job(SETTINGS))
+    CASE_BATCHES = case_batches(WORKFLOW_CASES.cases, max_cases_per_job(SETTINGS), parallel_jobs(workflow))
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 

@@ -1,8 +1,9 @@
 # Per-case statistics gathered into one table per fidelity and design (thesis_repro.reproduction.band_tables):
 # results/tables/{fidelity}/{design}.csv, .peaks.csv and .nc; and the diff against the
 # published tables (thesis_repro.reproduction.diff): results/diff.md and results/diff.json.
-# One job per fidelity computes the statistics of all its cases (reading their case files,
-# a diverged case's status-only file included).
+# One job per fidelity tabulates the statistics of all its cases: the simulation jobs computed
+# them and put them in the run records ({rpm}.json), so the job reads those, not the 516 case
+# files again (a case file whose record lacks them, e.g. written before, is read and analysed).
 from thesis_repro.reproduction.published import default_directory as published_directory
 from thesis_repro.storage.layout import design_table_paths, run_file
 
@@ -20,6 +21,8 @@ DIFF_OUTPUTS = [f"{RESULTS}/diff.md", f"{RESULTS}/diff.json"]
 rule design_tables:
     input:
         lambda wildcards: [f"{RESULTS}/{file}" for files in TABLE_FILES[wildcards.fidelity].values() for file in files],
+        records=lambda wildcards: [str(record_path(f"{RESULTS}/{file}"))
+                                   for files in TABLE_FILES[wildcards.fidelity].values() for file in files],
     output:
         table_outputs("{fidelity}"),
     params:

@@ -30,8 +30,9 @@ import xarray as xr
 from thesis_repro.errors import StatisticsError
 from thesis_repro.spectral import THESIS_POINTS, band_peaks, file_window_analysis, window_statistics
 from thesis_repro.storage.atomic import write_text_atomic
-from thesis_repro.storage.layout import design_table_paths
+from thesis_repro.storage.layout import design_table_paths, record_path
 from thesis_repro.storage.netcdf import cf_attributes, write_atomic
+from thesis_repro.storage.run_records import read_run_record
 
 __all__ = [
     "PEAK_FIELDS",
@@ -115,32 +116,63 @@ def run_statistics(path: Path | str, file: str | None = None) -> RunStatistics:
         raise StatisticsError(f"{path}: not a NetCDF file of thesis-repro (a case file written by "
                               f"'thesis-repro simulate' or the workflow)") from None
     with dataset:
-        missing = [key for key in ("design", "rpm", "fidelity", "status", "config_hash") if key not in dataset.attrs]
-        diverged = dataset.attrs.get("status") == "diverged"
-        if ("displacement" not in dataset and not diverged) or missing:
-            raise StatisticsError(f"{path}: not a thesis-repro case file (needs the 'displacement' variable and "
-                                  f"the attributes design, rpm, fidelity, status, config_hash; missing: "
-                                  f"{', '.join(missing) or 'displacement'})")
-        status = str(dataset.attrs["status"])
-        statistics = dict.fromkeys(STATISTIC_FIELDS, math.nan)
-        peaks: list[tuple[int, float, float]] = []
-        if status == "ok":
-            try:
-                analysis = file_window_analysis(dataset)
-                statistics = window_statistics(dataset, analysis)
-                for point in analysis.points:
-                    signal = dataset["displacement"].sel(point=point).values
-                    peaks.extend((point, f, a) for f, a in band_peaks(
-                        signal, analysis.n_samples, analysis.sample_rate_hz, analysis.band_hz, analysis.convention))
-            except ValueError as error:
-                raise StatisticsError(f"{path}: {error}") from None
-        return RunStatistics(
-            file=str(file if file is not None else path), design=str(dataset.attrs["design"]),
-            variant=_variant_of(str(file if file is not None else path)), rpm=float(dataset.attrs["rpm"]),
-            fidelity=str(dataset.attrs["fidelity"]), status=status,
-            t_skip=float(dataset.attrs.get("solver_t_skip", math.nan)),
-            config_hash=str(dataset.attrs["config_hash"]),
-            statistics={k: float(statistics[k]) for k in STATISTIC_FIELDS}, peaks=tuple(peaks))
+        return dataset_statistics(dataset, str(file if file is not None else path), path)
+
+
+def dataset_statistics(dataset: xr.Dataset, file: str, source: Path | str | None = None) -> RunStatistics:
+    """:func:`run_statistics` of a case dataset (as a case file holds it, e.g. the one a
+    simulation job is about to write: its statistics then travel in the case's run record,
+    :func:`record_statistics`); ``file`` is the name to record, ``source`` names the dataset
+    in an error (default ``file``)."""
+    source = file if source is None else source
+    missing = [key for key in ("design", "rpm", "fidelity", "status", "config_hash") if key not in dataset.attrs]
+    diverged = dataset.attrs.get("status") == "diverged"
+    if ("displacement" not in dataset and not diverged) or missing:
+        raise StatisticsError(f"{source}: not a thesis-repro case file (needs the 'displacement' variable and "
+                              f"the attributes design, rpm, fidelity, status, config_hash; missing: "
+                              f"{', '.join(missing) or 'displacement'})")
+    status = str(dataset.attrs["status"])
+    statistics = dict.fromkeys(STATISTIC_FIELDS, math.nan)
+    peaks: list[tuple[int, float, float]] = []
+    if status == "ok":
+        try:
+            analysis = file_window_analysis(dataset)
+            statistics = window_statistics(dataset, analysis)
+            for point in analysis.points:
+                signal = dataset["displacement"].sel(point=point).values
+                peaks.extend((point, f, a) for f, a in band_peaks(
+                    signal, analysis.n_samples, analysis.sample_rate_hz, analysis.band_hz, analysis.convention))
+        except ValueError as error:
+            raise StatisticsError(f"{source}: {error}") from None
+    return RunStatistics(
+        file=file, design=str(dataset.attrs["design"]), variant=_variant_of(file), rpm=float(dataset.attrs["rpm"]),
+        fidelity=str(dataset.attrs["fidelity"]), status=status,
+        t_skip=float(dataset.attrs.get("solver_t_skip", math.nan)),
+        config_hash=str(dataset.attrs["config_hash"]),
+        statistics={k: float(statistics[k]) for k in STATISTIC_FIELDS}, peaks=tuple(peaks))
+
+
+#: Key of a run record (``{rpm}.json``) holding the case's :class:`RunStatistics`.
+RECORD_KEY = "band_statistics"
+
+
+def record_statistics(statistics: RunStatistics) -> dict:
+    """The run-record entry (:data:`RECORD_KEY`) of a case's statistics: JSON, every float exact."""
+    return {"row": statistics.row(), "peaks": [list(peak) for peak in statistics.peaks]}
+
+
+def statistics_from_record(record: dict, file: str) -> RunStatistics | None:
+    """The :class:`RunStatistics` a simulation job put in a case's run ``record``
+    (:func:`record_statistics`), or None if it has none for ``file``."""
+    entry = record.get(RECORD_KEY)
+    if not entry or entry["row"]["file"] != file:
+        return None
+    row = entry["row"]
+    return RunStatistics(
+        file=row["file"], design=row["design"], variant=row["variant"], rpm=float(row["rpm"]),
+        fidelity=row["fidelity"], status=row["status"], t_skip=float(row["t_skip"]), config_hash=row["config_hash"],
+        statistics={k: float(row[k]) for k in STATISTIC_FIELDS},
+        peaks=tuple((int(p), float(f), float(a)) for p, f, a in entry["peaks"]))
 
 
 def _csv_text(fields: tuple[str, ...], rows: list[dict]) -> str:
@@ -226,15 +258,34 @@ def read_peaks(path: Path | str) -> dict[tuple[str, int], list[tuple[float, floa
     return peaks
 
 
+def _case_statistics(results_dir: Path, file: str) -> RunStatistics:
+    """The statistics of case ``file``: from its run record when the simulation job that
+    wrote the case file put them there (for the case file's configuration hash), else
+    computed from the case file."""
+    record_file = record_path(results_dir / file)
+    if record_file.is_file():
+        try:
+            record = read_run_record(record_file)
+        except ValueError:
+            record = {}
+        statistics = statistics_from_record(record, file)
+        if statistics is not None and statistics.config_hash == record.get("config_hash"):
+            return statistics
+    return run_statistics(results_dir / file, file=file)
+
+
 def write_tables(results_dir: Path | str, fidelity: str, files_by_design: dict[str, list[str]]) -> list[Path]:
-    """Compute and write the table of each design of ``fidelity`` from its case files.
+    """Compute and write the table of each design of ``fidelity`` from its cases.
 
     ``files_by_design`` maps a design to its case files, relative to ``results_dir``; the
-    tables go to ``{results_dir}/tables/{fidelity}/``. Returns every path written.
+    tables go to ``{results_dir}/tables/{fidelity}/``. A case's statistics come from its run
+    record when its simulation job computed them (:func:`record_statistics`: the same
+    numbers, without reading the case file again), else from its case file. Returns every
+    path written.
     """
     results_dir = Path(results_dir)
     written: list[Path] = []
     for design, files in files_by_design.items():
-        cases = [run_statistics(results_dir / file, file=file) for file in files]
+        cases = [_case_statistics(results_dir, file) for file in files]
         written.extend(write_design_table(cases, results_dir / "tables" / fidelity, design))
     return written
