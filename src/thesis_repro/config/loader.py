@@ -91,6 +91,13 @@ def _schema(name: str) -> dict:
     return fidelity_schema() if name == "fidelities" else read_yaml(SCHEMA_DIR / f"{name}.schema.yaml")
 
 
+@functools.cache
+def _validator(name: str, types: tuple) -> jsonschema.Draft202012Validator:
+    """The validator of schema ``name``, built once per process and set of absorber ``types``
+    (name, module identity: their switches enter the fidelities schema), as every case is validated."""
+    return jsonschema.Draft202012Validator(_schema(name))
+
+
 def with_absorber_switch_defaults(fidelities: object) -> object:
     """The fidelities with each absorber switch they do not set taken from its type's value for
     that fidelity (``thesis`` or ``corrected``; another fidelity must set every switch)."""
@@ -117,7 +124,7 @@ def validate_against_schema(document: object, schema_name: str, source: str,
     Raises :class:`ConfigError` listing every violation as ``source: field: message``; a
     top-level key of ``key_sources`` is named by its own source (e.g. ``snakemake --config``).
     """
-    validator = jsonschema.Draft202012Validator(_schema(schema_name))
+    validator = _validator(schema_name, tuple((name, id(module)) for name, module in absorber_types().items()))
     errors = sorted(validator.iter_errors(document), key=lambda e: list(map(str, e.absolute_path)))
     if errors:
         key_sources = key_sources or {}
