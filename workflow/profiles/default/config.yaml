@@ -8,7 +8,7 @@
 # Snakefile) would override the slurm profile key by key.
 cores: 2
 config:
-  # one job per fidelity and speed (17-49 cases of the full reproduction; a few seconds of
-  # start-up against minutes of work); docs/cluster.md
+  # the simulation jobs: each kernel family's lane batches shared among about 2 x cores jobs
+  # (thesis_repro.scheduling), more when a family has more cases than this; docs/cluster.md
   max_cases_per_job: 64
 rerun-incomplete: true

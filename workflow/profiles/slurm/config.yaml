@@ -10,8 +10,8 @@ executor: slurm
 # jobs queued or running at once (each job is one core): about the cores you may use
 jobs: 100
 config:
-  # a job carries the cases of one fidelity and speed, split beyond this many: 24 cases are
-  # 1-3 min of work at the measured cost (docs/cluster.md) against 7-11 s start-up in the
+  # a job carries lane batches of one kernel family, about this many cases at most: 24 cases
+  # are 1-3 min of work at the measured cost (docs/cluster.md) against 7-11 s start-up in the
   # allocation; fewer cases per job give more jobs for more nodes
   max_cases_per_job: 24
 default-resources:
