@@ -1,7 +1,7 @@
 """Kernel speed: µs per RK4 step of one case and per case-step of lane batches, side by side in one run.
 
     python benchmarks/kernel.py [--steps 100000] [--repeat 5] [--lanes 1 8 16 32]
-                                [--fidelity thesis corrected] [--structures]
+                                [--fidelity thesis corrected] [--structures] [--workflow-batches]
 
 Prints, per fidelity, ``us_per_step fidelity=F VALUE`` (one case, ``simulate``: the batch of
 one), then ``us_per_case_step fidelity=F batch=B VALUE`` for
@@ -11,7 +11,13 @@ single case. Every variant runs ``--steps`` RK4 steps; the variants are interlea
 and repeated ``--repeat`` times and the best time is kept (the machines are shared and
 noisy). Compilation is excluded (its time is printed once per specialisation).
 ``--structures`` adds the padding measurement: a roller batch, a free-end batch and the
-two mixed in one padded batch.
+two mixed in one padded batch. ``--workflow-batches`` times the batches the workflow runs
+(:mod:`thesis_repro.scheduling`): full batches of the workflow's lane count (16 float32, 8
+float64) of one structure at a time — free end and dampers, flywheels, rollers, elastomers —
+spanning two speeds, each in its fidelity's kernel *family* (the one specialisation the
+workflow compiles for all of them: padded to the family's union structure, the coefficients
+every design shares baked), printed as ``variant=wf_STRUCTURE``; compare them with the
+job-level numbers of ``benchmarks/workflow.py``.
 """
 
 from __future__ import annotations
@@ -51,6 +57,35 @@ def lane_cases(config, fidelity, lanes, shared, steps, designs=FAMILY):
     return cases
 
 
+#: The designs of each structure of the workflow (``--workflow-batches``).
+WORKFLOW_STRUCTURES = {
+    "plain": ["free_end", "ideal_1", "ideal_10", "ideal_100"],
+    "flywheel": ["flywheel_1", "flywheel_2", "flywheel_3"],
+    "roller": ["roller_1", "roller_2", "roller_4", "roller_5", "roller_6", "roller_7", "roller_8", "roller_9"],
+    "elastomer": ["elastomer_1", "elastomer_2"],
+}
+
+
+def family_specs(config, fidelity, steps):
+    """The kernel family of each chain length of ``fidelity`` as the workflow builds it: the
+    specification :func:`thesis_repro.solver.batch.plan` gives all designs across speeds."""
+    cases = [short_case(config, design, rpm, fidelity, steps, tag=k)
+             for k, (design, rpm) in enumerate((d, r) for ds in WORKFLOW_STRUCTURES.values() for d in ds
+                                               for r in (SPEEDS[0], SPEEDS[-1]))]
+    batches, _ = batch.plan(cases)
+    return {b.spec.n_points: b.spec for b in batches}
+
+
+def workflow_batch(config, fidelity, structure, steps, specs):
+    """A full workflow batch of ``structure``: the family's lane count, two speeds, and its spec."""
+    designs = WORKFLOW_STRUCTURES[structure]
+    probe = batch.plan([short_case(config, designs[0], 4000, fidelity, steps)])[0][0]
+    spec = specs[probe.spec.n_points]
+    cases = [short_case(config, designs[i % len(designs)], SPEEDS[3 + (2 * i) // spec.lanes], fidelity, steps, tag=i)
+             for i in range(spec.lanes)]
+    return cases, spec
+
+
 def time_batch(cases, **options):
     """Seconds per case-step of one batch (compilation excluded)."""
     batches, inputs = batch.plan(cases, **options)
@@ -68,6 +103,7 @@ def main() -> None:
     parser.add_argument("--lanes", type=int, nargs="+", default=[1, 8, 16, 32])
     parser.add_argument("--fidelity", nargs="+", default=["thesis", "corrected"])
     parser.add_argument("--structures", action="store_true")
+    parser.add_argument("--workflow-batches", action="store_true")
     args = parser.parse_args()
     config = load_config()
     variants = {}
@@ -92,6 +128,13 @@ def main() -> None:
             if fidelity == "corrected":
                 variants[(fidelity, "reciprocal16", 16)] = lambda c=cases16: time_batch(
                     c, lanes=16, division="reciprocal")
+        if args.workflow_batches:
+            specs = family_specs(config, fidelity, args.steps)
+            for structure in WORKFLOW_STRUCTURES:
+                if fidelity == "thesis" and structure == "elastomer":
+                    continue  # the thesis elastomer diverges within 100 steps: nothing to time
+                cases, spec = workflow_batch(config, fidelity, structure, args.steps, specs)
+                variants[(fidelity, f"wf_{structure}", spec.lanes)] = lambda c=cases, s=spec: time_batch(c, spec=s)
     # compile (or load) everything first and report the time per specialisation
     for key, run in variants.items():
         start = time.perf_counter()
