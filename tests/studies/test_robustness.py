@@ -15,7 +15,7 @@ import yaml
 from thesis_repro.config.loader import load_config
 from thesis_repro.config.robustness import RobustnessStudy, UncertainParameter, robustness_study
 from thesis_repro.errors import ConfigError, StudyRefusedError
-from thesis_repro.jobs import robustness_outcomes_job
+from thesis_repro.jobs.robustness import robustness_outcomes_job
 from thesis_repro.report.robustness_page import build_robustness_page
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.studies.beyond_thesis import AGREEMENT

@@ -1,4 +1,4 @@
-"""Snakemake wrapper: modal table and Campbell diagram (thesis_repro.jobs.modes_job)."""
-from thesis_repro.jobs import modes_job
+"""Snakemake wrapper: modal table and Campbell diagram (thesis_repro.jobs.beyond.modes_job)."""
+from thesis_repro.jobs.beyond import modes_job
 
 modes_job(snakemake.config, snakemake.output.modes, snakemake.output.campbell, snakemake.log[0])

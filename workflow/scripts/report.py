@@ -1,4 +1,4 @@
-"""Snakemake wrapper: reports/index.html (thesis_repro.jobs.report_job)."""
-from thesis_repro.jobs import report_job
+"""Snakemake wrapper: reports/index.html (thesis_repro.jobs.pages.report_job)."""
+from thesis_repro.jobs.pages import report_job
 
 report_job(snakemake.config, snakemake.input.diff_json, snakemake.output[0], snakemake.log[0])

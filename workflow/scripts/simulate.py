@@ -1,4 +1,4 @@
-"""Snakemake wrapper: simulate the cases the head planned for this rule (thesis_repro.jobs.simulate_batch_job)."""
-from thesis_repro.jobs import simulate_batch_job
+"""Snakemake wrapper: simulate the cases the head planned for this rule (thesis_repro.jobs.simulation)."""
+from thesis_repro.jobs.simulation import simulate_batch_job
 
 simulate_batch_job(snakemake.rule, snakemake.params.plan, list(snakemake.output), snakemake.log[0])

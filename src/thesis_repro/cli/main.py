@@ -28,7 +28,7 @@ from thesis_repro.errors import (
     TrackingError,
     WindowIncompleteError,
 )
-from thesis_repro.jobs import package_logging
+from thesis_repro.jobs.guard import package_logging
 
 EXIT_CONFIG = 2
 EXIT_DIVERGED = 3
