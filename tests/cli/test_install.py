@@ -80,7 +80,9 @@ def test_commands_work_from_an_empty_directory(installed, tmp_path):
     designs = run(installed, "-m", "thesis_repro", "designs", cwd=tmp_path)
     assert designs.returncode == 0, designs.stderr
     assert "free_end" in designs.stdout and "roller_9" in designs.stdout
-    simulate = run(installed, "-m", "thesis_repro", "simulate", "free_end", "--rpm", "6000", "-o", "x.nc", cwd=tmp_path)
+    short = ("--set", "revolutions=10", "--set", "t_skip=0.05", "--set", "n_samples=64")  # 0.1 s of model time
+    simulate = run(installed, "-m", "thesis_repro", "simulate", "free_end", "--rpm", "6000", *short, "-o", "x.nc",
+                   cwd=tmp_path)
     assert simulate.returncode == 0, simulate.stderr
     stats = run(installed, "-m", "thesis_repro", "stats", "x.nc", cwd=tmp_path)
     assert stats.returncode == 0 and "sum 10th" in stats.stdout, stats.stderr

@@ -30,6 +30,10 @@ TARGETS = tuple(f"results/runs/{fidelity}/{DESIGN}/{rpm}.nc" for fidelity in FID
 #: The run records beside the case files (the rules declare both).
 RECORDS = tuple(target.replace(".nc", ".json") for target in TARGETS)
 
+#: The small configuration's run: revolutions and window length (samples) of both fidelities.
+SMALL_REVOLUTIONS = 60
+SMALL_SAMPLES = 512
+
 #: Give up on a workflow that has not finished after this long (a hang, not a timing check).
 TIMEOUT_S = 900
 
@@ -39,7 +43,7 @@ def small_config(directory: Path, solver_changes: dict | None = None, **changes)
     directory.mkdir(parents=True, exist_ok=True)
     fidelities = yaml.safe_load((REPO_ROOT / "config" / "fidelities.yaml").read_text())
     for entry in fidelities.values():
-        entry["solver"].update(revolutions=60, n_samples=512)
+        entry["solver"].update(revolutions=SMALL_REVOLUTIONS, n_samples=SMALL_SAMPLES)
         entry["solver"].update(solver_changes or {})
     fidelities["thesis"]["solver"]["t_skip"] = 0.3
     (directory / "fidelities.yaml").write_text(yaml.safe_dump(fidelities))
@@ -171,6 +175,35 @@ def guide_blocks(language: str) -> list[str]:
     return re.findall(rf"```{language}\n(.*?)```", GUIDE.read_text(), re.S)
 
 
+#: A second plugin type, packaged outside thesis-repro (tests/model/test_plugin.py): a ring on a viscous
+#: damper at point 19, with a quirk switch of its own whose thesis and corrected values differ.
+DAMPED_RING_TYPE = "damped_ring_plugin"
+DAMPED_RING_SOURCE = '''
+"""A ring on a viscous damper at point 19, packaged outside thesis-repro."""
+from thesis_repro.model.absorbers.base import COUPLING_VISCOUS, Assembly, Coupling, Parameter, Switch
+
+NAME = "damped_ring_plugin"
+PARAMETERS = {
+    "inertia": Parameter(unit="lbf*in*s^2", description="ring rotary inertia", minimum=0.0, exclusive_minimum=True),
+    "damping": Parameter(unit="lbf*in*s/rad", description="ring damper", minimum=0.0),
+}
+SWITCHES = {
+    "damped_ring_plugin_double_damping": Switch(allowed=(True, False), thesis=True, corrected=False,
+                                                meaning="a quirk of the plugin's own: the damper counted twice"),
+}
+
+
+def assemble(model, params, switches, rpm):
+    f = model.dtype.type
+    n = model.n_points
+    factor = 2 if switches["damped_ring_plugin_double_damping"] else 1
+    return Assembly(chain=model, extra_dof_names=("ring_rotation",), extra_inertia=(f(params["inertia"]),),
+                    couplings=(Coupling(COUPLING_VISCOUS, 2 * n - 1, 2 * n, (f(factor * params["damping"]),)),))
+'''
+#: The damped ring design of the plugin type (inertia lbf*in*s^2, damping lbf*in*s/rad).
+DAMPED_RING = {"type": DAMPED_RING_TYPE, "title": "Damped ring", "inertia": 0.05, "damping": 2.0}
+
+
 def write_plugin(root: Path, package: str, source: str, entry_name: str) -> Path:
     """A plugin distribution in ``root`` (module + ``.dist-info`` with its entry point), to go on
     PYTHONPATH so that ``importlib.metadata`` finds it as it finds an installed package."""
@@ -221,16 +254,20 @@ _USER: dict[str, tuple[Path, Path, subprocess.CompletedProcess]] = {}
 def user_workflow(tmp_path_factory) -> tuple[Path, Path, subprocess.CompletedProcess]:
     """The guide's path, run once per session: its designs file (a flywheel and a roller given by its
     clearance) and its worked example type installed as a plugin with two designs (the tuned ring of
-    the guide, and the same ring without its spring: a rigid-body mode), beside the free end; both
-    fidelities, three speeds, ``snakemake -j2`` to the report. Returns (directory, plugin, process)."""
+    the guide, and the same ring without its spring: a rigid-body mode), and a second plugin's type
+    with a switch of its own (:data:`DAMPED_RING`, design ``damped_ring``), beside the free end; both
+    fidelities, three speeds, ``snakemake -j2`` to the report. Returns (directory, plugin, process):
+    ``plugin`` is the folder holding both plugin distributions (to go on PYTHONPATH)."""
     if "run" not in _USER:
         directory = tmp_path_factory.mktemp("user")
         designs = directory / "my_designs.yaml"
         designs.write_text(guide_blocks("yaml")[0])
         rings = yaml.safe_load(guide_blocks("yaml")[2])
         rings["ring_loose"] = {**rings["ring_400"], "title": "Ring on a damper alone", "stiffness": 0.0}
+        rings["damped_ring"] = DAMPED_RING
         (directory / "rings.yaml").write_text(yaml.safe_dump(rings))
         plugin = write_plugin(directory / "plugin", "tuned_ring_plugin", guide_blocks("python")[0], "tuned_ring")
+        write_plugin(plugin, "ring_plugin", DAMPED_RING_SOURCE, DAMPED_RING_TYPE)
         names = [*yaml.safe_load(designs.read_text()), *rings]
         user_config(directory, [designs, directory / "rings.yaml"], ["free_end", *names])
         _USER["run"] = (directory, plugin, run_user_workflow(directory, plugin))

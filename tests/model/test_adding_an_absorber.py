@@ -86,6 +86,7 @@ def test_a_rigid_body_mode_is_skipped_by_name(ring_config):
     assert set(sweep_dataset(config, "ring_400", [3000.0, 4000.0], 6.0).data_vars) >= {"sum", "max"}
 
 
+@pytest.mark.slow
 def test_the_worked_example_runs_the_workflow_to_the_report(tmp_path_factory):
     """The guide's type installed as a plugin: snakemake -j2 writes the report, in which the tuned ring
     is compared with the free end and the loose ring's rigid-body mode is named, not fatal."""

@@ -1,9 +1,10 @@
 """A user's own package adds an absorber type through the ``thesis_repro.absorbers`` entry points.
 
 The plugin is a tiny distribution written to a temporary folder (a module and its
-``.dist-info`` with ``entry_points.txt``) and put on ``PYTHONPATH``, so that
-``importlib.metadata`` finds it exactly as it finds an installed package. Its design runs
-through ``thesis-repro simulate`` and through the Snakemake workflow, in new processes.
+``.dist-info`` with ``entry_points.txt``, helpers.workflow.write_plugin) and put on ``PYTHONPATH``,
+so that ``importlib.metadata`` finds it exactly as it finds an installed package. Its design runs
+through ``thesis-repro simulate`` (here) and through the Snakemake workflow (the shared user
+workflow, helpers.workflow.user_workflow, which installs it beside the guide's plugin), in new processes.
 """
 
 from __future__ import annotations
@@ -19,53 +20,22 @@ import xarray as xr
 import yaml
 
 import helpers.workflow as wf
-from helpers import REPO_ROOT
 
-PLUGIN_TYPE = "damped_ring_plugin"
-PLUGIN_SOURCE = '''
-"""A ring on a viscous damper at point 19, packaged outside thesis-repro."""
-from thesis_repro.model.absorbers.base import COUPLING_VISCOUS, Assembly, Coupling, Parameter, Switch
-
-NAME = "damped_ring_plugin"
-PARAMETERS = {
-    "inertia": Parameter(unit="lbf*in*s^2", description="ring rotary inertia", minimum=0.0, exclusive_minimum=True),
-    "damping": Parameter(unit="lbf*in*s/rad", description="ring damper", minimum=0.0),
-}
-SWITCHES = {
-    "damped_ring_plugin_double_damping": Switch(allowed=(True, False), thesis=True, corrected=False,
-                                                meaning="a quirk of the plugin's own: the damper counted twice"),
-}
-
-
-def assemble(model, params, switches, rpm):
-    f = model.dtype.type
-    n = model.n_points
-    factor = 2 if switches["damped_ring_plugin_double_damping"] else 1
-    return Assembly(chain=model, extra_dof_names=("ring_rotation",), extra_inertia=(f(params["inertia"]),),
-                    couplings=(Coupling(COUPLING_VISCOUS, 2 * n - 1, 2 * n, (f(factor * params["damping"]),)),))
-'''
+PLUGIN_TYPE = wf.DAMPED_RING_TYPE
 
 
 @pytest.fixture(scope="module")
 def plugin(tmp_path_factory) -> Path:
     """A folder holding the plugin distribution (to go on PYTHONPATH)."""
-    root = tmp_path_factory.mktemp("plugin")
-    (root / "ring_plugin").mkdir()
-    (root / "ring_plugin" / "__init__.py").write_text(PLUGIN_SOURCE)
-    info = root / "ring_plugin-0.1.dist-info"
-    info.mkdir()
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: ring-plugin\nVersion: 0.1\n")
-    (info / "entry_points.txt").write_text(f"[thesis_repro.absorbers]\n{PLUGIN_TYPE} = ring_plugin\n")
-    return root
+    return wf.write_plugin(tmp_path_factory.mktemp("plugin"), "ring_plugin", wf.DAMPED_RING_SOURCE, PLUGIN_TYPE)
 
 
-def user_config(directory: Path, fidelities=("corrected",)) -> Path:
+def user_config(directory: Path) -> Path:
     """A user's designs file with one design of the plugin type, and a config naming it."""
     directory.mkdir(parents=True, exist_ok=True)
-    (directory / "my_designs.yaml").write_text(yaml.safe_dump(
-        {"ring": {"type": PLUGIN_TYPE, "title": "Damped ring", "inertia": 0.05, "damping": 2.0}}))
+    (directory / "my_designs.yaml").write_text(yaml.safe_dump({"ring": wf.DAMPED_RING}))
     config = {"designs_file": str(directory / "my_designs.yaml"), "designs": ["ring"], "speeds_rpm": [6000],
-              "fidelities": list(fidelities), "results_dir": "results"}
+              "fidelities": ["corrected"], "results_dir": "results"}
     (directory / "mine.yaml").write_text(yaml.safe_dump(config))
     return directory / "mine.yaml"
 
@@ -81,7 +51,8 @@ def test_plugin_design_runs_through_simulate(plugin, tmp_path):
     assert listed.returncode == 0, listed.stderr
     assert "ring" in listed.stdout and PLUGIN_TYPE in listed.stdout
     done = run([sys.executable, "-m", "thesis_repro", "simulate", "ring", "--rpm", "6000", "--fidelity", "corrected",
-                "--config", str(config), "--set", "n_samples=256", "-o", "ring.nc"], tmp_path, plugin)
+                "--config", str(config), "--set", "n_samples=256", "--set", "revolutions=6", "-o", "ring.nc"],
+               tmp_path, plugin)  # 6 revolutions: the 256-sample window (0.05 s) fits in the 0.06 s run
     assert done.returncode == 0, done.stderr
     with xr.open_dataset(tmp_path / "ring.nc") as ds:
         assert ds.attrs["design_type"] == PLUGIN_TYPE
@@ -100,18 +71,19 @@ def test_without_the_plugin_the_type_is_unknown(tmp_path):
     assert "Traceback" not in done.stderr
 
 
-def test_plugin_design_runs_through_the_workflow(plugin, tmp_path):
-    config = user_config(tmp_path, fidelities=("thesis", "corrected"))
-    targets = [f"results/tables/{fidelity}/ring.csv" for fidelity in ("thesis", "corrected")]
-    done = run([*wf.SNAKEMAKE, "-s", str(REPO_ROOT / "Snakefile"), "--directory", str(tmp_path), "-j2",
-                *targets, "--configfile", str(config)], tmp_path, plugin)  # --configfile takes several files: last
+@pytest.mark.slow
+def test_plugin_design_runs_through_the_workflow(tmp_path_factory):
+    """The plugin's design in the shared user workflow (helpers.workflow.user_workflow, the plugin on
+    PYTHONPATH): each fidelity takes its own value of the plugin's switch, and its tables have a row
+    per speed."""
+    directory, _, done = wf.user_workflow(tmp_path_factory)
     assert done.returncode == 0, done.stderr[-3000:]
     for fidelity, double in (("thesis", 1), ("corrected", 0)):
-        with xr.open_dataset(tmp_path / "results" / "runs" / fidelity / "ring" / "6000.nc") as ds:
+        with xr.open_dataset(directory / "results" / "runs" / fidelity / "damped_ring" / "6000.nc") as ds:
             assert ds.attrs["design_type"] == PLUGIN_TYPE
             assert ds.attrs["switch_damped_ring_plugin_double_damping"] == double
-        rows = (tmp_path / "results" / "tables" / fidelity / "ring.csv").read_text().splitlines()
-        assert len(rows) == 2 and ",ok," in rows[1]
+        rows = (directory / "results" / "tables" / fidelity / "damped_ring.csv").read_text().splitlines()
+        assert len(rows) == 1 + len(wf.USER_SPEEDS) and all(",ok," in row for row in rows[1:])
 
 
 def test_a_plugin_breaking_the_protocol_is_named(tmp_path):

@@ -5,6 +5,7 @@ recreated from the records alone (`thesis-repro runs rebuild`)."""
 from __future__ import annotations
 
 import json
+import shutil
 import sqlite3
 
 import pytest
@@ -18,12 +19,12 @@ from thesis_repro.storage.tracking.records import load_records, rebuild, run_rec
 
 @pytest.fixture(scope="module")
 def workflow_results(tmp_path_factory):
-    """The results of one run of the small workflow of its own (the tests here change its store)."""
-    workdir = tmp_path_factory.mktemp("records")
-    wf.small_config(workdir)
-    done = wf.run(workdir, "-j2")
-    assert done.returncode == 0, done.stderr[-3000:]
-    return workdir / "results"
+    """A copy of the results of the shared small workflow run (helpers.workflow.reference): the
+    tests here delete and rebuild its store, which the shared run's users must not see."""
+    reference_dir, _ = wf.reference(tmp_path_factory)
+    copy = tmp_path_factory.mktemp("records") / "results"
+    shutil.copytree(reference_dir / "results", copy)
+    return copy
 
 
 def comparable(runs: list[dict]) -> list[tuple]:
@@ -33,6 +34,7 @@ def comparable(runs: list[dict]) -> list[tuple]:
                    r["hostname"], r["pid"], tuple(sorted(r["metrics"].items()))) for r in runs)
 
 
+@pytest.mark.slow
 def test_every_job_wrote_its_runs_into_its_records(workflow_results):
     records = run_record_files(workflow_results)
     assert len(records) == len(wf.RECORDS)
@@ -49,6 +51,7 @@ def test_every_job_wrote_its_runs_into_its_records(workflow_results):
         json.loads(p.read_text())["tracking"]["row"]["run_uid"] for p in records)
 
 
+@pytest.mark.slow
 def test_loading_twice_adds_nothing(workflow_results):
     store = Store(workflow_results / "tracking.sqlite")
     before = comparable(store.runs())
@@ -56,6 +59,7 @@ def test_loading_twice_adds_nothing(workflow_results):
     assert comparable(store.runs()) == before
 
 
+@pytest.mark.slow
 def test_rebuild_from_the_records_alone(workflow_results, capsys):
     store = Store(workflow_results / "tracking.sqlite")
     runs, invocations = comparable(store.runs()), store.invocations()
@@ -70,6 +74,7 @@ def test_rebuild_from_the_records_alone(workflow_results, capsys):
         [(i["id"], i["status"], i["started_at"], i["ended_at"]) for i in invocations]
 
 
+@pytest.mark.slow
 def test_runs_shows_the_host_and_slurm_job(workflow_results, capsys):
     assert main(["runs", "--db", str(workflow_results / "tracking.sqlite")]) == 0
     table = capsys.readouterr().out

@@ -15,6 +15,8 @@ import xarray as xr
 
 import helpers.workflow as wf
 
+pytestmark = pytest.mark.slow
+
 USER_DESIGNS = ("annulus_8x3x1p5", "castor_roller")
 
 
@@ -75,6 +77,18 @@ def test_the_thesis_fidelity_says_it_truncates_the_flywheel(user):
     assert not [line for line in lines if "(corrected fidelity)" in line]  # the corrected fidelity runs it as designed
     with xr.open_dataset(directory / "results" / "runs" / "thesis" / "annulus_8x3x1p5" / "3000.nc") as ds:
         assert (ds.attrs["design_Lf"], ds.attrs["effective_Lf"]) == (1.5, 1.0)
+
+
+def test_a_new_design_is_a_config_entry(user):
+    """A design of an existing type, defined only in the user's designs file (it adds to the shipped
+    designs, which the workflow still finds: the free end runs beside it), runs end to end."""
+    directory, _, _ = user
+    for fidelity in ("thesis", "corrected"):
+        for design in ("annulus_8x3x1p5", "free_end"):
+            assert (directory / "results" / "tables" / fidelity / f"{design}.csv").exists(), (fidelity, design)
+        with xr.open_dataset(directory / "results" / "runs" / fidelity / "annulus_8x3x1p5" / "6000.nc") as ds:
+            assert ds.attrs["design_type"] == "flywheel"
+            assert ds.attrs["design_ODF"] == 8.0
 
 
 def test_a_corrected_only_workflow_runs_to_the_report(tmp_path):

@@ -32,13 +32,16 @@ def test_dry_run_of_the_full_reproduction(tmp_path):
     assert "simulate_thesis_f32int_19p_0" in done.stdout + done.stderr
 
 
-def test_small_workflow_writes_one_file_per_case(tmp_path):
-    done = snakemake(tmp_path, "-j2", "--configfile", str(small_config(tmp_path)))
-    assert done.returncode == 0, done.stderr
-    for fidelity in ("thesis", "corrected"):
-        path = tmp_path / "results" / "runs" / fidelity / "ideal_10" / "6000.nc"
-        with xr.open_dataset(path) as ds:
-            assert ds.sizes["sample"] == 4096
+@pytest.mark.slow
+def test_small_workflow_writes_one_file_per_case(tmp_path_factory):
+    """The shared small run (helpers.workflow.reference): a case file per fidelity and speed, with
+    the configured window length (n_samples of the small configuration's fidelities file)."""
+    workdir, _ = wf.reference(tmp_path_factory)
+    fidelities = yaml.safe_load((workdir / "fidelities.yaml").read_text())
+    for target in wf.TARGETS:
+        fidelity = target.split("/")[2]
+        with xr.open_dataset(workdir / target) as ds:
+            assert ds.sizes["sample"] == fidelities[fidelity]["solver"]["n_samples"] == wf.SMALL_SAMPLES
             assert ds.attrs["fidelity"] == fidelity
             assert ds.attrs["status"] == "ok"
 
@@ -52,18 +55,3 @@ def test_bad_config_stops_before_any_job(tmp_path, changes, fragment):
     assert done.returncode != 0
     assert fragment in done.stderr + done.stdout
     assert not (tmp_path / "results").exists()
-
-
-def test_a_new_design_is_a_config_entry(tmp_path):
-    """A design of an existing type, defined only in a user's designs file holding just that design (it
-    adds to the shipped designs, which the published runs still find), runs end to end."""
-    designs = {"flywheel_light": {"type": "flywheel", "title": "Light flywheel", "ODF": 7.0, "IDF": 0.0, "Lf": 1.0}}
-    designs_file = tmp_path / "designs.yaml"
-    designs_file.write_text(yaml.safe_dump(designs))
-    config = small_config(tmp_path, designs=["flywheel_light"], designs_file=str(designs_file))
-    done = snakemake(tmp_path, "-j2", "--configfile", str(config))
-    assert done.returncode == 0, done.stderr
-    for fidelity in ("thesis", "corrected"):
-        with xr.open_dataset(tmp_path / "results" / "runs" / fidelity / "flywheel_light" / "6000.nc") as ds:
-            assert ds.attrs["design_type"] == "flywheel"
-            assert ds.attrs["design_ODF"] == 7.0
