@@ -17,10 +17,12 @@ import json
 import os
 import time
 import zipfile
+from pathlib import Path
 
 import pytest
 from provenance_validation import declared_profiles, issues, metadata_of
 
+from helpers import workflow
 from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance import project
 from thesis_repro.provenance.run_crate import CONFIGURATION_FILE, build_run_crate, locked_versions
@@ -67,7 +69,10 @@ def test_every_output_file_has_its_size_and_sha256(small_run):
     graph = entities(metadata_of(results))
     outputs = [p for p in results.rglob("*") if p.is_file() and p.relative_to(results).parts[0] not in
                ("workflow", "tracking") and p.name not in ("tracking.sqlite", "ro-crate-metadata.json", "README.md")]
-    assert len(outputs) >= 24  # six cases and their records, logs, benchmarks
+    expected = {target.removeprefix("results/") for target in workflow.TARGETS + workflow.RECORDS}
+    logs = list((results / "logs" / "simulate").glob("*.log"))
+    assert logs and expected | {log.relative_to(results).as_posix() for log in logs} <= \
+        {p.relative_to(results).as_posix() for p in outputs}  # the cases, their records, the jobs' logs
     for path in outputs:
         entity = graph[path.relative_to(results).as_posix()]
         assert entity["contentSize"] == str(path.stat().st_size)
@@ -78,15 +83,22 @@ def test_one_action_per_job_with_its_rule_times_and_cases(small_run):
     build_run_crate(small_run / "results")
     graph = entities(metadata_of(small_run / "results"))
     jobs = [e for e in graph.values() if e["@id"].startswith("#job-")]
-    assert len(jobs) == 6  # one simulation job per fidelity and speed (helpers.workflow)
+    # one action per simulation job the plan made (each writes its log; lane batches of one fidelity)
+    assert len(jobs) == len(list((small_run / "results" / "logs" / "simulate").glob("*.log"))) >= 1
+    written = set()
     for job in jobs:
         rule = graph[job["instrument"]["@id"]]["name"]
         assert rule.startswith("simulate_") and job["name"].endswith(f"rule {rule}")
         assert job["startTime"] < job["endTime"]
-        fidelity, rpm = rule.split("_")[1:3]
-        assert f"ideal_10 {rpm} rev/min ({fidelity}, ok)" in job["description"]
-        assert {r["@id"] for r in job["result"]} == {f"runs/{fidelity}/ideal_10/{rpm}.nc",
-                                                      f"runs/{fidelity}/ideal_10/{rpm}.json"}
+        fidelity = rule.split("_")[1]
+        results = {r["@id"] for r in job["result"]}
+        cases = sorted(r for r in results if r.endswith(".nc"))
+        assert cases and results == {c for case in cases for c in (case, case.replace(".nc", ".json"))}
+        for case in cases:
+            assert case.startswith(f"runs/{fidelity}/ideal_10/")
+            assert f"ideal_10 {Path(case).stem} rev/min ({fidelity}, ok)" in job["description"]
+        written |= results
+    assert written == {target.removeprefix("results/") for target in workflow.TARGETS + workflow.RECORDS}
     # each job is orchestrated by a ControlAction of its rule's step, all by one OrganizeAction
     controls = [e for e in graph.values() if e.get("@type") == "ControlAction"]
     assert sorted(c["object"]["@id"] for c in controls) == sorted(j["@id"] for j in jobs)

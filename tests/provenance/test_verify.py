@@ -82,11 +82,13 @@ def test_a_missing_checksum_is_reported(small_run, capsys):
     build_run_crate(small_run / "results")
     metadata = small_run / "results" / project.METADATA_FILE
     graph = json.loads(metadata.read_text())
-    entity = next(e for e in graph["@graph"] if e["@id"] == "logs/simulate/simulate_thesis_5500_0.log")
+    log = min(path.relative_to(small_run / "results").as_posix()
+              for path in (small_run / "results" / "logs" / "simulate").glob("*.log"))
+    entity = next(e for e in graph["@graph"] if e["@id"] == log)
     del entity["sha256"]
     metadata.write_text(json.dumps(graph))
     status, out = verify(capsys, small_run / "results", "--hashes")
-    assert status == 1 and "logs/simulate/simulate_thesis_5500_0.log: the crate records no SHA-256" in out, out
+    assert status == 1 and f"{log}: the crate records no SHA-256" in out, out
 
 
 def test_the_sample_covers_every_design_type_and_both_fidelities():

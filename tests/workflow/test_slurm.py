@@ -104,14 +104,18 @@ def test_the_workflow_runs_through_slurm_and_matches_the_local_run(cluster, tmp_
     assert cancelled is not None, "no simulation job was seen running"
     assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in log
     assert "Trying to restart job" in log
-    assert len(submitted) == 4 + 1 and cancelled in submitted, submitted  # 4 batches, one retried
+    # one Slurm job per planned simulation job (the plan packs the cases into lane batches: their
+    # number follows from the batch size and the cores, each job writes its log), one retried
+    jobs = sorted((workdir / "results" / "logs" / "simulate").glob("*.log"))
+    assert len(jobs) >= 2, jobs  # the cancelled job and at least one other
+    assert len(submitted) == len(jobs) + 1 and cancelled in submitted, submitted
     assert set(submitted) <= seen, (submitted, seen)
     plugin_logs = {p.stem for p in (workdir / ".snakemake" / "slurm_logs").rglob("*.log")}
     assert set(submitted) <= plugin_logs
 
     # each case's run record names the Slurm job that wrote it (one of the submitted, never the cancelled)
     writers = {json.loads((workdir / f"{case}.json").read_text())["tracking"]["row"]["slurm_job_id"] for case in CASES}
-    assert writers <= set(submitted) - {cancelled} and len(writers) == 4
+    assert writers <= set(submitted) - {cancelled} and len(writers) == len(jobs)
 
     # the same bytes as the local run
     wf.assert_identical({t: wf.data_variables(workdir / t) for t in TARGETS if t.endswith(".nc")},
