@@ -29,6 +29,10 @@ corrected:
   description: >-
     The physics done right: float64, exact time t = n dt, real moments, a velocity damper,
     180 deg firing in the text's 4-1-3-2 order; window = last 4096 samples before 150 revolutions.
+  # Numerics chosen from the modal analysis and measured against the exact steady state
+  # (docs/corrected-numerics.md): dt is a quarter of every design's RK4 stability limit (4.06 us);
+  # 2 us would be stable but the aliased high-frequency response then misses the steady state
+  # (134 of 170 cases within 1e-3 against 168); the run length is today's (measured there).
   switches:
     float32: false
     time_drift: false

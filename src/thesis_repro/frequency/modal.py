@@ -55,6 +55,10 @@ class Modes:
         rates = np.concatenate([-self.eigenvalues.real, -self.real_eigenvalues])
         return float(np.exp(-np.min(rates) * time_s))
 
+    def rk4_step_limit(self) -> float:
+        """The largest RK4 time step [s] stable for every free motion (:func:`rk4_stability_limit`)."""
+        return rk4_stability_limit(np.concatenate([self.eigenvalues, self.real_eigenvalues]))
+
     def in_band(self, low_hz: float, high_hz: float) -> np.ndarray:
         """Indices of the modes whose damped frequency lies in [low_hz, high_hz] (Hz)."""
         return np.flatnonzero((self.frequency_hz >= low_hz) & (self.frequency_hz <= high_hz))
@@ -63,6 +67,26 @@ class Modes:
 class RigidBodyModeError(ValueError):
     """The linear model has a zero eigenvalue: a motion with no spring to hold it (e.g. an absorber
     ring on a damper alone), for which natural frequencies and a steady state do not exist."""
+
+
+def rk4_stability_limit(eigenvalues) -> float:
+    """The largest time step h [s] for which classical RK4 is stable on every eigenvalue λ [1/s]:
+    |R(hλ)| ≤ 1 with R(z) = 1 + z + z²/2 + z³/6 + z⁴/24, the amplification of one RK4 step of
+    x' = λx (on the real axis h ≤ 2.785/|λ|, on the imaginary axis h ≤ 2.828/|λ|). Found by
+    bisection to 1e-12 relative, starting from 4/max|λ| (beyond both bounds)."""
+    lam = np.asarray(eigenvalues, dtype=np.complex128)
+    if lam.size == 0 or not np.all(np.isfinite(lam)):
+        raise ValueError(f"eigenvalues: need a non-empty array of finite values, got {eigenvalues!r}")
+
+    def stable(h: float) -> bool:
+        z = h * lam
+        return bool(np.all(np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24) <= 1 + 1e-12))
+
+    low, high = 0.0, 4.0 / np.max(np.abs(lam))
+    while high - low > 1e-12 * high:
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if stable(middle) else (low, middle)
+    return low
 
 
 def state_matrix(model: LinearModel) -> np.ndarray:
