@@ -24,6 +24,12 @@ coefficients that all lanes share baked in as typed constants, the others read f
 per-lane rows of ``B``. The source is written to a cache directory under a hash of its
 specification and imported; numba's ``cache=True`` then keeps the machine code on disk,
 so each specialisation compiles once per machine (:func:`compiled_kernel`).
+The generated ``run`` stays ONE function for the reasons above; its generator is an emitter
+(:class:`_Source`, the constants and offsets the code names) with one short function per phase of
+``run``, in order: prologue, initial forces, step times, piston forces, stage forces, the stages
+(stage state, element loads, point equations, couplings, accelerations), update, divergence,
+sampling, window ends, finished windows. ``tests/solver/test_generated_source.py`` pins the
+sources of a representative set of specialisations byte for byte.
 
 **Exact divisions.** The divisions of the derivative and of the update are by constants
 (``g C − P²``, masses and inertias, the listing's ``6``). In float32 a constant divisor
@@ -55,6 +61,7 @@ import fcntl
 import hashlib
 import importlib.util
 import os
+import re
 import sys
 import time as wallclock
 from collections import namedtuple
@@ -229,343 +236,115 @@ def _literal(value, float32: bool) -> str:
     return f"np.float{32 if float32 else 64}({float(value)!r})"
 
 
-def generate_source(spec: Spec) -> str:
-    """Python source of the compiled kernel for ``spec`` (function ``run``; see :func:`integrate`)."""
-    lay = Layout(spec)
-    L, n, n_dof, f32 = spec.lanes, spec.n_points, spec.n_dof, spec.float32
-    division = spec.division
-    if f32 and division == "reciprocal":
-        raise ValueError("division='reciprocal' is float64 only (float32 'exact' is exact and as fast)")
-    consts = {}   # literal source -> global name
+# ---------------------------------------------------------------------------------------
+# The generator: an emitter with one function per phase of the generated ``run``
+# ---------------------------------------------------------------------------------------
 
-    def const(value):
-        src = _literal(value, f32)
-        if src not in consts:
-            consts[src] = f"K{len(consts)}"
-        return consts[src]
+class _Source:
+    """The source of one kernel while it is generated: the lines of ``run`` and the module
+    constants they name, typed literals ``K0, K1, …`` (numbered in order of first use) and
+    buffer offsets ``O{offset}`` (np.uint64). Its methods name the quantities of the buffer
+    ``B`` and divide exactly (see the module docstring); the phase functions below
+    (:func:`_prologue` … :func:`_finished_windows`) emit the lines, in the order of ``run``."""
 
-    def const64(value):
-        src = f"np.float64({float(value)!r})"
-        if src not in consts:
-            consts[src] = f"K{len(consts)}"
-        return consts[src]
+    def __init__(self, spec: Spec):
+        if spec.float32 and spec.division == "reciprocal":
+            raise ValueError("division='reciprocal' is float64 only (float32 'exact' is exact and as fast)")
+        self.spec = spec
+        self.lay = Layout(spec)
+        self.consts: dict[str, str] = {}   # literal source -> global name
+        self.offsets: dict[int, str] = {}  # offset in B [elements] -> global name
+        self.lines: list[str] = []
+        self.zero = self.const(0.0)
+        self.pistons = {p: k for k, p in enumerate(spec.piston_points)}   # chain point -> piston index
 
-    offsets = {}
+    def emit(self, *lines: str) -> None:
+        """Append source lines to ``run`` (each with its indentation)."""
+        self.lines.extend(lines)
 
-    def at(row):
-        """Source of B[row*L + lane] (offset as a uint64 constant)."""
-        off = row * L
-        if off not in offsets:
-            offsets[off] = f"O{off}"
-        return f"B[{offsets[off]} + lane]" if off else "B[lane]"
+    def _named(self, src: str) -> str:
+        if src not in self.consts:
+            self.consts[src] = f"K{len(self.consts)}"
+        return self.consts[src]
 
-    def slot(index):
-        s = spec.slots[index]
-        return const(s[1]) if s[0] == "c" else at(lay.slot_row[index])
+    def const(self, value) -> str:
+        """Name of a constant of the working dtype."""
+        return self._named(_literal(value, self.spec.float32))
 
-    def chain(row, col):
-        return slot(row * n + col)
+    def const64(self, value) -> str:
+        """Name of a float64 constant."""
+        return self._named(f"np.float64({float(value)!r})")
 
-    def divide_by_constant(x, value):
+    def offset(self, row: int) -> str:
+        """Name of the offset of ``row`` in ``B`` (``row * lanes``, a uint64 constant)."""
+        off = row * self.spec.lanes
+        return self.offsets.setdefault(off, f"O{off}")
+
+    def at(self, row: int, base: str = "") -> str:
+        """Source of ``B[base + row*L + lane]`` (``base``: a block offset variable, or none)."""
+        name = self.offset(row)
+        start = f"{base} + " if base else ""
+        return f"B[{start}{name} + lane]" if row * self.spec.lanes else f"B[{start}lane]"
+
+    def slot(self, index: int) -> str:
+        """Source of coefficient slot ``index``: its constant, or its per-lane row."""
+        s = self.spec.slots[index]
+        return self.const(s[1]) if s[0] == "c" else self.at(self.lay.slot_row[index])
+
+    def chain(self, row: int, col: int) -> str:
+        """Source of the chain matrix entry (``row``, point or element ``col``)."""
+        return self.slot(row * self.spec.n_points + col)
+
+    def divide_by_constant(self, x: str, value) -> str:
         """Source of x / value for a divisor known when the kernel is generated, exactly as a division."""
+        f32, division = self.spec.float32, self.spec.division
         c = np.float32(value) if f32 else np.float64(value)
         recip = np.float64(1.0) / np.float64(c)
         if division == "native":
-            return f"({x}) / {const(c)}"
+            return f"({x}) / {self.const(c)}"
         if f32:
-            return f"np.float32(({x}) * {const64(recip)})"
+            return f"np.float32(({x}) * {self.const64(recip)})"
         if division == "reciprocal":
-            return f"({x}) * {const(recip)}"
-        return f"_div({x}, {const(c)}, {const(recip)})"
+            return f"({x}) * {self.const(recip)}"
+        return f"_div({x}, {self.const(c)}, {self.const(recip)})"
 
-    def divide(x, index):
+    def divide(self, x: str, index: int) -> str:
         """Source of x / (slot index), exactly as a division (see the module docstring)."""
-        s = spec.slots[index]
+        s = self.spec.slots[index]
         if s[0] == "c":
-            return divide_by_constant(x, s[1])
-        if f32 or division == "native":
-            return f"({x}) / {at(lay.slot_row[index])}"
-        if division == "reciprocal":
-            return f"({x}) * {at(lay.recip_row[index])}"
-        return f"_div({x}, {at(lay.slot_row[index])}, {at(lay.recip_row[index])})"
+            return self.divide_by_constant(x, s[1])
+        if self.spec.float32 or self.spec.division == "native":
+            return f"({x}) / {self.at(self.lay.slot_row[index])}"
+        if self.spec.division == "reciprocal":   # names only the reciprocal's row
+            return f"({x}) * {self.at(self.lay.recip_row[index])}"
+        return f"_div({x}, {self.at(self.lay.slot_row[index])}, {self.at(self.lay.recip_row[index])})"
 
-    zero = const(0.0)
-    inert = CHAIN_ROWS * n
-    coef0 = inert + n_dof
-    pistons = {p: k for k, p in enumerate(spec.piston_points)}
 
-    def stage_body(stage):
-        """Source lines of the lane loop body of the RK4 stages (indent 12); ``stage`` only
-        names the locals. Stage s reads block s (rates, accelerations of stage s-1; zero for
-        s = 0) at ``rp + …`` and writes block s+1 at ``rn + …``."""
-        lines = []
-        emit = lines.append
+def generate_source(spec: Spec) -> str:
+    """Python source of the compiled kernel for ``spec`` (function ``run``; see :func:`integrate`):
+    the phases of one ``run`` in order, then the module head with the constants they named."""
+    src = _Source(spec)
+    for phase in (_prologue, _initial_forces, _step_times, _piston_forces, _stage_forces, _stages, _update,
+                  _divergence, _sampling, _window_ends, _finished_windows):
+        phase(src)
+    src.emit("    return step")
+    return "\n".join(_module_head(src) + _unique_loop_names(src.lines)) + "\n"
 
-        def prev(row):
-            off = row * L
-            offsets.setdefault(off, f"O{off}")
-            return f"B[rp + {offsets[off]} + lane]" if off else "B[rp + lane]"
 
-        def nextb(row):
-            off = row * L
-            offsets.setdefault(off, f"O{off}")
-            return f"B[rn + {offsets[off]} + lane]" if off else "B[rn + lane]"
-
-        # stage state: Y = Z (stage 1), YD(J-1)*D1*.5 + Z (stages 2, 3), YD(3)*D1 + Z (stage 4);
-        # multiplying by .5 is exact, so YD*(D1*.5) equals the listing's (YD*D1)*.5 bit for bit.
-        # Stage 1 reads block 0, which holds -0.0: (-0)·h + Z is Z exactly for every Z (±0,
-        # Inf and NaN included), so stage 1 is Y = Z without a branch.
-        for d in range(n_dof):
-            emit(f"q{d} = {prev(d)} * factor + {at(lay.zq + d)}")
-            emit(f"u{d} = {prev(n_dof + d)} * factor + {at(lay.zu + d)}")
-        # ---- label 10: forces and moments of every beam element (loop 150), eqs. 3-8 ----
-        # R = y_{j+1} - y_j - L θ_j, S = θ_{j+1} - θ_j; M^L = (-R P + S C)/(g C - P²),
-        # V^L = (P S - g R)/(g C - P²), M^R = M^L - L V^L (eq. 6); INTEGER ML, MR truncate.
-        for j in range(n - 1):
-            emit(f"r{j} = q{j + 1} - q{j} - {chain(LENGTH, j)} * q{n + j}")
-            emit(f"s{j} = q{n + j + 1} - q{n + j}")
-            emit(f"{'xl' if spec.integer_moments else 'ml'}{j + 1} = {divide(f'-r{j} * {chain(FLEX_P, j)} + s{j} * {chain(FLEX_C, j)}', DEMM * n + j)}")
-            emit(f"vl{j + 1} = {divide(f'{chain(FLEX_P, j)} * s{j} - {chain(FLEX_G, j)} * r{j}', DEMM * n + j)}")
-            if spec.integer_moments:
-                emit(f"ml{j + 1} = np.trunc(xl{j + 1})")
-            emit(f"{'xr' if spec.integer_moments else 'mr'}{j} = ml{j + 1} - {chain(LENGTH, j)} * vl{j + 1}")
-            if spec.integer_moments:
-                emit(f"mr{j} = np.trunc(xr{j})")
-            emit(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} - u{j + 1})")
-        # free ends: VL(1) = VL(n+1) = 0, ML(1) = 0, MR(n) = 0, CD(0) = CD(n) = 0
-        emit(f"vl0 = {zero}"); emit(f"vl{n} = {zero}"); emit(f"ml0 = {zero}"); emit(f"mr{n - 1} = {zero}")
-        emit(f"df0 = {zero}"); emit(f"df{n} = {zero}")
-        for p in range(n):
-            # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155)
-            # (Fcrwp is zero away from the pistons: x - 0 is x exactly, so the term is omitted there)
-            force = f" - f{pistons[p]}s{stage}" if p in pistons else ""
-            emit(f"w{p} = (vl{p} - vl{p + 1} + ({chain(LEFT_DAMPER_FACTOR, p)} * df{p} - df{p + 1})"
-                 f" - {chain(GROUND_STIFFNESS, p)} * q{p} - {chain(GROUND_DAMPING, p)} * u{p}{force}"
-                 f" + {chain(EXTERNAL_FORCE, p)})")
-        for p in range(n):
-            # eq. (2): J θ'' = M^R_i − M^L_i   (listing loop 160), plus ground terms
-            emit(f"w{n + p} = ({chain(MOMENT_RIGHT_FACTOR, p)} * mr{p} - {chain(MOMENT_LEFT_FACTOR, p)} * ml{p}"
-                 f" - {chain(GROUND_ROT_STIFFNESS, p)} * q{n + p} - {chain(GROUND_ROT_DAMPING, p)} * u{n + p})")
-        for d in range(2 * n, n_dof):
-            emit(f"w{d} = {zero}")
-        ver = {}   # unique names (numba's SSA reconstruction is slow on reassignment)
-
-        def cur(d):
-            return f"w{d}" if d not in ver else f"w{d}_{ver[d]}"
-
-        def nxt(d):
-            ver[d] = ver.get(d, 0) + 1
-            return cur(d)
-
-        for e, (kind, a, b, c) in enumerate(spec.couplings):
-            k0, k1, k2, k3 = (slot(coef0 + 4 * e + i) for i in range(4))
-            if kind == COUPLING_VISCOUS:
-                emit(f"torque{e} = {k0} * (u{a} - u{b})")
-                wa = cur(a); emit(f"{nxt(a)} = {wa} - torque{e}")
-                wb = cur(b); emit(f"{nxt(b)} = {wb} + torque{e}")
-            elif kind == COUPLING_CENTRIFUGAL:
-                wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * math.sin(q{a}) * {k1}")
-            elif kind in (COUPLING_VOIGT, COUPLING_VOIGT_LISTING):
-                emit(f"strain{e} = {k2} * (math.sin(q{a}) - math.sin(q{b}))")
-                wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * ({k1} * strain{e} + {k3} * (u{a} - u{b}))")
-                rel = f"(u{b} - u{a})" if kind == COUPLING_VOIGT_LISTING else f"(u{a} - u{b})"
-                wb = cur(b); emit(f"{nxt(b)} = {wb} + {k0} * ({k1} * strain{e} + {k3} * {rel})")
-            elif kind == COUPLING_DAMPER_FORCE:
-                wa = cur(a); emit(f"{nxt(a)} = {wa} + {k0} * (u{b} - u{c})")
-            elif kind == COUPLING_SPRING:  # k (x_a − x_b): −on a, +on b
-                emit(f"spring{e} = {k0} * (q{a} - q{b})")
-                wa = cur(a); emit(f"{nxt(a)} = {wa} - spring{e}")
-                wb = cur(b); emit(f"{nxt(b)} = {wb} + spring{e}")
-            else:
-                raise ValueError(f"unknown coupling kind {kind}")
-        for d in range(n_dof):
-            emit(f"a{d} = {divide(cur(d), inert + d)}")
-        for d in range(n_dof):
-            emit(f"{nextb(d)} = u{d}")
-            emit(f"{nextb(n_dof + d)} = a{d}")
-        # every stage's locals get their own names (no reassignment across the stage loops)
-        import re
-        local = re.compile(r"\b(torque|strain|spring|ss_|ss|xl|ml|vl|xr|mr|df|zq|zu|pq|pu|q|u|r|s|w|a|z)(\d+(?:_\d+)?)?\b(?!\s*\()")
-        return [local.sub(lambda m: m.group(0) + f"_{stage}" if (m.group(2) or m.group(1) == "ss_") else m.group(0), x)
-                for x in lines]
-
-    n_pist = len(spec.piston_points)
-    out = []
-    w = out.append
-    w("@njit(cache=True, error_model='numpy')")
-    w("def run(B, group_of_lane, group_speed, phases, fp, dt, half, two, six, t_start, sixty,")
-    w("        dt_exact, t_start_exact, time_drift, first_stage_zero_force, every, offset, lane_limit2,")
-    w("        w_lane, w_tskip, w_tend, w_first, w_n, w_max, w_out, w_rec, w_status, w_steps,")
-    w("        out_positions, out_time, out_step, out_q, out_u):")
-    w("    n_groups = group_speed.shape[0]")
-    w("    n_windows = w_lane.shape[0]")
-    w(f"    gforce = np.zeros((3, n_groups, {max(n_pist, 1)}), dtype=group_speed.dtype)")
-    w("    scalar = np.zeros(1, dtype=group_speed.dtype)")
-    w(f"    zero = {zero}")
-    w("    half_step = dt * half")
-    w("    time = t_start")
-    w(f"    lane_windows = np.zeros({L}, dtype=np.int64)")
-    w("    running = 0")
-    w("    for k in range(n_windows):")
-    w("        if w_status[k] == -1:")
-    w("            if w_max[k] <= 0:")
-    w("                w_status[k] = 0 if w_rec[k] == w_n[k] else 2")
-    w("                w_steps[k] = 0")
-    w(f"                for d in range({n_dof}):")
-    w(f"                    out_q[k, d] = B[{lay.zq * L} + d * {L} + w_lane[k]]")
-    w(f"                    out_u[k, d] = B[{lay.zu * L} + d * {L} + w_lane[k]]")
-    w("            else:")
-    w("                running += 1")
-    w("                lane_windows[w_lane[k]] += 1")
-    # initial forces: the listing's first stage uses Fcrwp of t_start (or zero)
-    w("    if not first_stage_zero_force:")
-    w("        for g in range(n_groups):")
-    w("            crank_angle = time * group_speed[g] * two * fp.pi / sixty")
-    w(f"            for k in range({n_pist}):")
-    w("                gforce[2, g, k] = connecting_rod_force(crank_angle + phases[k], fp)")
-    w(f"    fstage = np.zeros((4, {max(n_pist, 1)}), dtype=group_speed.dtype)")
-    w("    min_tend = w_tend[0]")
-    w("    min_max = w_max[0]")
-    w("    for k in range(n_windows):")
-    w("        if w_status[k] == -1:")
-    w("            min_tend = min(min_tend, w_tend[k])")
-    w("            min_max = min(min_max, w_max[k])")
-    w("    step = 0")
-    w("    while running > 0:")
-    w("        if time_drift:")
-    w("            t1 = time + half_step  # T = T + D1 * .5 (labels 20 and 40)")
-    w("            t3 = t1 + half_step")
-    w("        else:")
-    w("            scalar[0] = t_start_exact + (step + 0.5) * dt_exact")
-    w("            t1 = scalar[0]")
-    w("            scalar[0] = t_start_exact + (step + 1.0) * dt_exact")
-    w("            t3 = scalar[0]")
-    w("        # CSangle = T*Speed*2*pi/60; each piston sees CSangle + its phase")
-    w("        for g in range(n_groups):")
-    w("            angle_a = t1 * group_speed[g] * two * fp.pi / sixty")
-    w("            angle_b = t3 * group_speed[g] * two * fp.pi / sixty")
-    w(f"            for k in range({n_pist}):")
-    w("                gforce[0, g, k] = connecting_rod_force(angle_a + phases[k], fp)")
-    w("                gforce[1, g, k] = connecting_rod_force(angle_b + phases[k], fp)")
-    # stage 1 sees the previous step's last forces (zero or those of t_start at the first step)
-    if spec.shared_force:
-        w(f"        for k in range({n_pist}):")
-        w("            fstage[0, k] = gforce[2, 0, k]")
-        w("            fstage[1, k] = gforce[0, 0, k]")
-        w("            fstage[2, k] = gforce[0, 0, k]")
-        w("            fstage[3, k] = gforce[1, 0, k]")
-        w("            gforce[2, 0, k] = gforce[1, 0, k]")
-    else:
-        w("        for lane in range(UL):")
-        w("            g = group_of_lane[lane]")
-        for k in range(n_pist):
-            for st, src in enumerate(("gforce[2, g, {k}]", "gforce[0, g, {k}]", "gforce[0, g, {k}]", "gforce[1, g, {k}]")):
-                w(f"            {at(lay.force + st * n_pist + k)} = {src.format(k=k)}")
-        w("        for g in range(n_groups):")
-        w(f"            for k in range({n_pist}):")
-        w("                gforce[2, g, k] = gforce[1, g, k]")
-    # the four stages: one lane loop, the stage index only moves the block offsets
-    w("        for stage in range(4):")
-    w("            factor = half_step if stage < 3 else dt")
-    offsets.setdefault(lay.blocks * L, f"O{lay.blocks * L}")
-    w(f"            rp = np.uint64(stage) * np.uint64({lay.block_rows * L}) + O{lay.blocks * L}")
-    w(f"            rn = rp + np.uint64({lay.block_rows * L})")
-    if spec.shared_force:
-        for k in range(n_pist):
-            w(f"            f{k}s0 = fstage[stage, {k}]")
-    else:
-        offsets.setdefault(lay.force * L, f"O{lay.force * L}")
-        w(f"            fq = np.uint64(stage) * np.uint64({n_pist * L}) + O{lay.force * L}")
-    w("            for lane in range(UL):")
-    if not spec.shared_force:
-        for k in range(n_pist):
-            off = k * L
-            offsets.setdefault(off, f"O{off}")
-            w(f"                f{k}s0 = B[fq + {'O' + str(off) + ' + ' if off else ''}lane]")
-    for line in stage_body(0):
-        w("                " + line)
-    # Z = Z + D1*(YD(1) + YD(4) + 2*(YD(3) + YD(2)))/6   (loop 165), and the norm for the bound
-    w("        for lane in range(UL):  # update")
-    blk = lambda s_, row: at(lay.blocks + (s_ + 1) * lay.block_rows + row)
-    w(f"            ss_ = {zero}")
-    for d in range(n_dof):
-        zq, zu = at(lay.zq + d), at(lay.zu + d)
-        r = [blk(k, d) for k in range(4)]
-        acc = [blk(k, n_dof + d) for k in range(4)]
-        w(f"            z{d} = {zq} + {divide_by_constant(f'dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))', 6)}")
-        w(f"            {zu} = {zu} + {divide_by_constant(f'dt * ({acc[0]} + {acc[3]} + two * ({acc[2]} + {acc[1]}))', 6)}")
-        w(f"            {zq} = z{d}")
-        w(f"            ss{d} = {'ss_' if d == 0 else f'ss{d - 1}'} + z{d} * z{d}")
-    w(f"            {at(lay.ss)} = ss{n_dof - 1}")
-    w("        time = t3")
-    w("        step += 1")
-    # divergence: not finite, or the norm beyond the amplitude limit
-    w(f"        for lane in range({L}):")
-    w(f"            if lane_windows[lane] > 0 and not (B[{lay.ss * L} + lane] <= lane_limit2[lane]):")
-    w("                for k in range(n_windows):")
-    w("                    if w_lane[k] == lane and w_status[k] == -1:")
-    w("                        w_status[k] = 1")
-    w("                        w_steps[k] = step")
-    w(f"                        for d in range({n_dof}):")
-    w(f"                            out_q[k, d] = B[{lay.zq * L} + d * {L} + lane]")
-    w(f"                            out_u[k, d] = B[{lay.zu * L} + d * {L} + lane]")
-    w("                        running -= 1")
-    w("                lane_windows[lane] = 0")
-    w(f"                for d in range({n_dof}):  # restart the lane from rest: it must not turn into NaN")
-    w(f"                    B[{lay.zq * L} + d * {L} + lane] = zero")
-    w(f"                    B[{lay.zu * L} + d * {L} + lane] = zero")
-    w("        finished = False")
-    w("        if step % every == offset:")
-    w("            for k in range(n_windows):")
-    w("                if w_status[k] == -1 and time > w_tskip[k] and step >= w_first[k] and w_rec[k] < w_n[k]:")
-    w("                    lane = w_lane[k]")
-    w("                    row = w_out[k] + w_rec[k]")
-    w(f"                    for d in range({n_dof}):")
-    w(f"                        out_positions[row, d] = B[{lay.zq * L} + d * {L} + lane]")
-    w("                    out_time[row] = time")
-    w("                    out_step[row] = step")
-    w("                    w_rec[k] += 1")
-    w("                    if w_rec[k] == w_n[k]:")
-    w("                        w_status[k] = 0")
-    w("                        finished = True")
-    w("        if time > min_tend or step >= min_max:")
-    w("            for k in range(n_windows):")
-    w("                if w_status[k] == -1 and (time > w_tend[k] or step >= w_max[k]):")
-    w("                    w_status[k] = 0 if w_rec[k] == w_n[k] else 2")
-    w("                    finished = True")
-    w("        if finished:")
-    w("            for k in range(n_windows):")
-    w("                if w_status[k] >= 0 and w_steps[k] < 0:")
-    w("                    lane = w_lane[k]")
-    w("                    w_steps[k] = step")
-    w(f"                    for d in range({n_dof}):")
-    w(f"                        out_q[k, d] = B[{lay.zq * L} + d * {L} + lane]")
-    w(f"                        out_u[k, d] = B[{lay.zu * L} + d * {L} + lane]")
-    w("                    running -= 1")
-    w("                    lane_windows[lane] -= 1")
-    w("            min_tend = np.inf")
-    w("            min_max = np.iinfo(np.int64).max")
-    w("            for k in range(n_windows):")
-    w("                if w_status[k] == -1:")
-    w("                    min_tend = min(min_tend, w_tend[k])")
-    w("                    min_max = min(min_max, w_max[k])")
-    w("    return step")
-
-    out = _unique_loop_names(out)
+def _module_head(src: _Source) -> list[str]:
+    """The generated module above ``run``: imports, lane count, offsets, constants, ``_div``."""
     head = [
-        f'"""Generated by {__name__}.generate_source (do not edit): {spec_hash(spec)}."""',
+        f'"""Generated by {__name__}.generate_source (do not edit): {spec_hash(src.spec)}."""',
         "import math",
         "import numpy as np",
         "from numba import njit",
         f"from {__name__} import connecting_rod_force, _fma",
         "",
-        f"UL = np.uint64({L})",
+        f"UL = np.uint64({src.spec.lanes})",
     ]
-    for off, name in sorted(offsets.items()):
-        head.append(f"{name} = np.uint64({off})")
-    for src, name in consts.items():
-        head.append(f"{name} = {src}")
-    head += [
+    head += [f"{name} = np.uint64({off})" for off, name in sorted(src.offsets.items())]
+    head += [f"{name} = {literal}" for literal, name in src.consts.items()]
+    return head + [
         "",
         "",
         "@njit(inline='always', error_model='numpy')",
@@ -574,16 +353,350 @@ def generate_source(spec: Spec) -> str:
         "    return _fma(_fma(-q, c, x), r, q)",
         "",
         "",
-        "# spec: " + repr(spec)[:2000].replace("\n", " "),
+        "# spec: " + repr(src.spec)[:2000].replace("\n", " "),
         "",
     ]
-    return "\n".join(head + out) + "\n"
+
+
+def _final_state(src: _Source, indent: int, lane: str) -> None:
+    """Copy the state of ``lane`` (ZQ, ZU) into the final state of window ``k``."""
+    lay, L, pad = src.lay, src.spec.lanes, " " * indent
+    src.emit(f"{pad}for d in range({src.spec.n_dof}):",
+             f"{pad}    out_q[k, d] = B[{lay.zq * L} + d * {L} + {lane}]",
+             f"{pad}    out_u[k, d] = B[{lay.zu * L} + d * {L} + {lane}]")
+
+
+def _next_window_end(src: _Source, indent: int) -> None:
+    """The earliest end time and step limit of the windows still recording (``min_tend``, ``min_max``)."""
+    pad = " " * indent
+    src.emit(f"{pad}for k in range(n_windows):",
+             f"{pad}    if w_status[k] == -1:",
+             f"{pad}        min_tend = min(min_tend, w_tend[k])",
+             f"{pad}        min_max = min(min_max, w_max[k])")
+
+
+def _prologue(src: _Source) -> None:
+    """The signature of ``run``, its work arrays, and the windows that end before the first step."""
+    L, n_pist = src.spec.lanes, len(src.spec.piston_points)
+    src.emit("@njit(cache=True, error_model='numpy')",
+             "def run(B, group_of_lane, group_speed, phases, fp, dt, half, two, six, t_start, sixty,",
+             "        dt_exact, t_start_exact, time_drift, first_stage_zero_force, every, offset, lane_limit2,",
+             "        w_lane, w_tskip, w_tend, w_first, w_n, w_max, w_out, w_rec, w_status, w_steps,",
+             "        out_positions, out_time, out_step, out_q, out_u):",
+             "    n_groups = group_speed.shape[0]",
+             "    n_windows = w_lane.shape[0]",
+             f"    gforce = np.zeros((3, n_groups, {max(n_pist, 1)}), dtype=group_speed.dtype)",
+             "    scalar = np.zeros(1, dtype=group_speed.dtype)",
+             f"    zero = {src.zero}",
+             "    half_step = dt * half",
+             "    time = t_start",
+             f"    lane_windows = np.zeros({L}, dtype=np.int64)",
+             "    running = 0",
+             "    for k in range(n_windows):",
+             "        if w_status[k] == -1:",
+             "            if w_max[k] <= 0:",
+             "                w_status[k] = 0 if w_rec[k] == w_n[k] else 2",
+             "                w_steps[k] = 0")
+    _final_state(src, 16, "w_lane[k]")
+    src.emit("            else:",
+             "                running += 1",
+             "                lane_windows[w_lane[k]] += 1")
+
+
+def _initial_forces(src: _Source) -> None:
+    """The piston forces the first stage sees (the listing's Fcrwp of t_start, or zero), the
+    per-stage force table, and the first window end."""
+    n_pist = len(src.spec.piston_points)
+    src.emit("    if not first_stage_zero_force:",
+             "        for g in range(n_groups):",
+             "            crank_angle = time * group_speed[g] * two * fp.pi / sixty",
+             f"            for k in range({n_pist}):",
+             "                gforce[2, g, k] = connecting_rod_force(crank_angle + phases[k], fp)",
+             f"    fstage = np.zeros((4, {max(n_pist, 1)}), dtype=group_speed.dtype)",
+             "    min_tend = w_tend[0]",
+             "    min_max = w_max[0]")
+    _next_window_end(src, 4)
+    src.emit("    step = 0")
+
+
+def _step_times(src: _Source) -> None:
+    """The step loop and the listing times of its stages: half a step and a whole step on."""
+    src.emit("    while running > 0:",
+             "        if time_drift:",
+             "            t1 = time + half_step  # T = T + D1 * .5 (labels 20 and 40)",
+             "            t3 = t1 + half_step",
+             "        else:",
+             "            scalar[0] = t_start_exact + (step + 0.5) * dt_exact",
+             "            t1 = scalar[0]",
+             "            scalar[0] = t_start_exact + (step + 1.0) * dt_exact",
+             "            t3 = scalar[0]")
+
+
+def _piston_forces(src: _Source) -> None:
+    """The piston forces of each excitation group at both new times of the step."""
+    src.emit("        # CSangle = T*Speed*2*pi/60; each piston sees CSangle + its phase",
+             "        for g in range(n_groups):",
+             "            angle_a = t1 * group_speed[g] * two * fp.pi / sixty",
+             "            angle_b = t3 * group_speed[g] * two * fp.pi / sixty",
+             f"            for k in range({len(src.spec.piston_points)}):",
+             "                gforce[0, g, k] = connecting_rod_force(angle_a + phases[k], fp)",
+             "                gforce[1, g, k] = connecting_rod_force(angle_b + phases[k], fp)")
+
+
+def _stage_forces(src: _Source) -> None:
+    """The forces each of the four stages sees (stage 1 the previous step's last ones, zero or
+    those of t_start at the first step): one table when all lanes share them, else per lane."""
+    n_pist = len(src.spec.piston_points)
+    if src.spec.shared_force:
+        src.emit(f"        for k in range({n_pist}):",
+                 "            fstage[0, k] = gforce[2, 0, k]",
+                 "            fstage[1, k] = gforce[0, 0, k]",
+                 "            fstage[2, k] = gforce[0, 0, k]",
+                 "            fstage[3, k] = gforce[1, 0, k]",
+                 "            gforce[2, 0, k] = gforce[1, 0, k]")
+        return
+    src.emit("        for lane in range(UL):",
+             "            g = group_of_lane[lane]")
+    for k in range(n_pist):
+        for st, force in enumerate(("gforce[2, g, {k}]", "gforce[0, g, {k}]", "gforce[0, g, {k}]", "gforce[1, g, {k}]")):
+            src.emit(f"            {src.at(src.lay.force + st * n_pist + k)} = {force.format(k=k)}")
+    src.emit("        for g in range(n_groups):",
+             f"            for k in range({n_pist}):",
+             "                gforce[2, g, k] = gforce[1, g, k]")
+
+
+def _stages(src: _Source) -> None:
+    """The four RK4 stages: one lane loop around the derivative, the stage index only moves the
+    block offsets (stage s reads block s at ``rp``, writes block s+1 at ``rn``) and the forces."""
+    lay, L, n_pist = src.lay, src.spec.lanes, len(src.spec.piston_points)
+    blocks = src.offset(lay.blocks)
+    src.emit("        for stage in range(4):",
+             "            factor = half_step if stage < 3 else dt",
+             f"            rp = np.uint64(stage) * np.uint64({lay.block_rows * L}) + {blocks}",
+             f"            rn = rp + np.uint64({lay.block_rows * L})")
+    if src.spec.shared_force:
+        src.emit(*(f"            f{k}s0 = fstage[stage, {k}]" for k in range(n_pist)))
+    else:
+        src.emit(f"            fq = np.uint64(stage) * np.uint64({n_pist * L}) + {src.offset(lay.force)}")
+    src.emit("            for lane in range(UL):")
+    if not src.spec.shared_force:
+        src.emit(*(f"                f{k}s0 = {src.at(k, 'fq')}" for k in range(n_pist)))
+    src.emit(*("                " + line for line in _stage_body(src, 0)))
+
+
+#: The locals of a stage body, renamed per stage (name, then its DOF, element or coupling number).
+_STAGE_LOCAL = re.compile(r"\b(torque|strain|spring|ss_|ss|xl|ml|vl|xr|mr|df|zq|zu|pq|pu|q|u|r|s|w|a|z)"
+                          r"(\d+(?:_\d+)?)?\b(?!\s*\()")
+
+
+def _stage_body(src: _Source, stage: int) -> list[str]:
+    """Source lines of the lane loop body of the RK4 stages (listing label 10, unrolled over the
+    chain points); ``stage`` only names the locals, each stage's own (no reassignment across
+    the stage loops)."""
+    body = _stage_state(src) + _element_loads(src) + _point_equations(src, stage)
+    coupled, current = _couplings(src)
+    body += coupled + _accelerations(src, current)
+    return [_STAGE_LOCAL.sub(lambda m: m.group(0) + f"_{stage}" if (m.group(2) or m.group(1) == "ss_") else m.group(0),
+                             line) for line in body]
+
+
+def _stage_state(src: _Source) -> list[str]:
+    """The state a stage evaluates the derivative at, from the previous stage's block."""
+    # stage state: Y = Z (stage 1), YD(J-1)*D1*.5 + Z (stages 2, 3), YD(3)*D1 + Z (stage 4);
+    # multiplying by .5 is exact, so YD*(D1*.5) equals the listing's (YD*D1)*.5 bit for bit.
+    # Stage 1 reads block 0, which holds -0.0: (-0)·h + Z is Z exactly for every Z (±0,
+    # Inf and NaN included), so stage 1 is Y = Z without a branch.
+    lay, n_dof = src.lay, src.spec.n_dof
+    lines = []
+    for d in range(n_dof):
+        lines.append(f"q{d} = {src.at(d, 'rp')} * factor + {src.at(lay.zq + d)}")
+        lines.append(f"u{d} = {src.at(n_dof + d, 'rp')} * factor + {src.at(lay.zu + d)}")
+    return lines
+
+
+def _element_loads(src: _Source) -> list[str]:
+    """The moments, shear forces and damper forces of every beam element, and the free ends."""
+    # ---- label 10: forces and moments of every beam element (loop 150), eqs. 3-8 ----
+    # R = y_{j+1} - y_j - L θ_j, S = θ_{j+1} - θ_j; M^L = (-R P + S C)/(g C - P²),
+    # V^L = (P S - g R)/(g C - P²), M^R = M^L - L V^L (eq. 6); INTEGER ML, MR truncate.
+    n, chain, truncate = src.spec.n_points, src.chain, src.spec.integer_moments
+    lines = []
+    for j in range(n - 1):
+        lines.append(f"r{j} = q{j + 1} - q{j} - {chain(LENGTH, j)} * q{n + j}")
+        lines.append(f"s{j} = q{n + j + 1} - q{n + j}")
+        lines.append(f"{'xl' if truncate else 'ml'}{j + 1} = "
+                     f"{src.divide(f'-r{j} * {chain(FLEX_P, j)} + s{j} * {chain(FLEX_C, j)}', DEMM * n + j)}")
+        lines.append(f"vl{j + 1} = {src.divide(f'{chain(FLEX_P, j)} * s{j} - {chain(FLEX_G, j)} * r{j}', DEMM * n + j)}")
+        if truncate:
+            lines.append(f"ml{j + 1} = np.trunc(xl{j + 1})")
+        lines.append(f"{'xr' if truncate else 'mr'}{j} = ml{j + 1} - {chain(LENGTH, j)} * vl{j + 1}")
+        if truncate:
+            lines.append(f"mr{j} = np.trunc(xr{j})")
+        lines.append(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} - u{j + 1})")
+    # free ends: VL(1) = VL(n+1) = 0, ML(1) = 0, MR(n) = 0, CD(0) = CD(n) = 0
+    zero = src.zero
+    return lines + [f"vl0 = {zero}", f"vl{n} = {zero}", f"ml0 = {zero}", f"mr{n - 1} = {zero}",
+                    f"df0 = {zero}", f"df{n} = {zero}"]
+
+
+def _point_equations(src: _Source, stage: int) -> list[str]:
+    """The loads on every point's displacement and rotation (extra DOFs start unloaded)."""
+    n, chain = src.spec.n_points, src.chain
+    lines = []
+    for p in range(n):
+        # eq. (1): m y'' = V^L_i − V^L_{i+1} + FD − k y − c y' − F   (listing loop 155)
+        # (Fcrwp is zero away from the pistons: x - 0 is x exactly, so the term is omitted there)
+        force = f" - f{src.pistons[p]}s{stage}" if p in src.pistons else ""
+        lines.append(f"w{p} = (vl{p} - vl{p + 1} + ({chain(LEFT_DAMPER_FACTOR, p)} * df{p} - df{p + 1})"
+                     f" - {chain(GROUND_STIFFNESS, p)} * q{p} - {chain(GROUND_DAMPING, p)} * u{p}{force}"
+                     f" + {chain(EXTERNAL_FORCE, p)})")
+    for p in range(n):
+        # eq. (2): J θ'' = M^R_i − M^L_i   (listing loop 160), plus ground terms
+        lines.append(f"w{n + p} = ({chain(MOMENT_RIGHT_FACTOR, p)} * mr{p} - {chain(MOMENT_LEFT_FACTOR, p)} * ml{p}"
+                     f" - {chain(GROUND_ROT_STIFFNESS, p)} * q{n + p} - {chain(GROUND_ROT_DAMPING, p)} * u{n + p})")
+    return lines + [f"w{d} = {src.zero}" for d in range(2 * n, src.spec.n_dof)]
+
+
+def _couplings(src: _Source) -> tuple[list[str], dict[int, str]]:
+    """The loads of the absorber's coupling elements, added in element order; returns the lines
+    and the name of each DOF's final load (each sum a new name: numba's SSA reconstruction is
+    slow on reassignment)."""
+    coef0 = CHAIN_ROWS * src.spec.n_points + src.spec.n_dof
+    current = {d: f"w{d}" for d in range(src.spec.n_dof)}
+    versions: dict[int, int] = {}
+    lines = []
+
+    def add(d: int, expression: str) -> None:   # load of DOF d := its load so far, then expression
+        versions[d] = versions.get(d, 0) + 1
+        name = f"w{d}_{versions[d]}"
+        lines.append(f"{name} = {current[d]}{expression}")
+        current[d] = name
+
+    for e, (kind, a, b, c) in enumerate(src.spec.couplings):
+        k0, k1, k2, k3 = (src.slot(coef0 + 4 * e + i) for i in range(4))
+        if kind == COUPLING_VISCOUS:
+            lines.append(f"torque{e} = {k0} * (u{a} - u{b})")
+            add(a, f" - torque{e}")
+            add(b, f" + torque{e}")
+        elif kind == COUPLING_CENTRIFUGAL:
+            add(a, f" - {k0} * math.sin(q{a}) * {k1}")
+        elif kind in (COUPLING_VOIGT, COUPLING_VOIGT_LISTING):
+            lines.append(f"strain{e} = {k2} * (math.sin(q{a}) - math.sin(q{b}))")
+            add(a, f" - {k0} * ({k1} * strain{e} + {k3} * (u{a} - u{b}))")
+            rel = f"(u{b} - u{a})" if kind == COUPLING_VOIGT_LISTING else f"(u{a} - u{b})"
+            add(b, f" + {k0} * ({k1} * strain{e} + {k3} * {rel})")
+        elif kind == COUPLING_DAMPER_FORCE:
+            add(a, f" + {k0} * (u{b} - u{c})")
+        elif kind == COUPLING_SPRING:  # k (x_a − x_b): −on a, +on b
+            lines.append(f"spring{e} = {k0} * (q{a} - q{b})")
+            add(a, f" - spring{e}")
+            add(b, f" + spring{e}")
+        else:
+            raise ValueError(f"unknown coupling kind {kind}")
+    return lines, current
+
+
+def _accelerations(src: _Source, load: dict[int, str]) -> list[str]:
+    """Each DOF's acceleration (its load over its mass or inertia), written with its rate into
+    the stage's block."""
+    n_dof, inert = src.spec.n_dof, CHAIN_ROWS * src.spec.n_points
+    lines = [f"a{d} = {src.divide(load[d], inert + d)}" for d in range(n_dof)]
+    for d in range(n_dof):
+        lines.append(f"{src.at(d, 'rn')} = u{d}")
+        lines.append(f"{src.at(n_dof + d, 'rn')} = a{d}")
+    return lines
+
+
+def _update(src: _Source) -> None:
+    """The RK4 update of every lane's state and the sum of squares of its positions."""
+    # Z = Z + D1*(YD(1) + YD(4) + 2*(YD(3) + YD(2)))/6   (loop 165), and the norm for the bound
+    lay, n_dof = src.lay, src.spec.n_dof
+
+    def stage(s: int, row: int) -> str:   # row of the block stage s wrote
+        return src.at(lay.blocks + (s + 1) * lay.block_rows + row)
+
+    src.emit("        for lane in range(UL):  # update",
+             f"            ss_ = {src.zero}")
+    for d in range(n_dof):
+        zq, zu = src.at(lay.zq + d), src.at(lay.zu + d)
+        r = [stage(k, d) for k in range(4)]
+        acc = [stage(k, n_dof + d) for k in range(4)]
+        src.emit(f"            z{d} = {zq} + {src.divide_by_constant(f'dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))', 6)}",
+                 f"            {zu} = {zu} + "
+                 f"{src.divide_by_constant(f'dt * ({acc[0]} + {acc[3]} + two * ({acc[2]} + {acc[1]}))', 6)}",
+                 f"            {zq} = z{d}",
+                 f"            ss{d} = {'ss_' if d == 0 else f'ss{d - 1}'} + z{d} * z{d}")
+    src.emit(f"            {src.at(lay.ss)} = ss{n_dof - 1}",
+             "        time = t3",
+             "        step += 1")
+
+
+def _divergence(src: _Source) -> None:
+    """A lane whose state is not finite, or beyond the amplitude limit, ends its windows as
+    diverged and restarts from rest (so that it cannot turn into NaN)."""
+    lay, L, n_dof = src.lay, src.spec.lanes, src.spec.n_dof
+    src.emit(f"        for lane in range({L}):",
+             f"            if lane_windows[lane] > 0 and not (B[{lay.ss * L} + lane] <= lane_limit2[lane]):",
+             "                for k in range(n_windows):",
+             "                    if w_lane[k] == lane and w_status[k] == -1:",
+             "                        w_status[k] = 1",
+             "                        w_steps[k] = step")
+    _final_state(src, 24, "lane")
+    src.emit("                        running -= 1",
+             "                lane_windows[lane] = 0",
+             f"                for d in range({n_dof}):  # restart the lane from rest: it must not turn into NaN",
+             f"                    B[{lay.zq * L} + d * {L} + lane] = zero",
+             f"                    B[{lay.zu * L} + d * {L} + lane] = zero")
+
+
+def _sampling(src: _Source) -> None:
+    """A sample of every recording window on the sampling grid, after t_skip; a window is OK
+    after its last sample."""
+    lay, L = src.lay, src.spec.lanes
+    src.emit("        finished = False",
+             "        if step % every == offset:",
+             "            for k in range(n_windows):",
+             "                if w_status[k] == -1 and time > w_tskip[k] and step >= w_first[k] and w_rec[k] < w_n[k]:",
+             "                    lane = w_lane[k]",
+             "                    row = w_out[k] + w_rec[k]",
+             f"                    for d in range({src.spec.n_dof}):",
+             f"                        out_positions[row, d] = B[{lay.zq * L} + d * {L} + lane]",
+             "                    out_time[row] = time",
+             "                    out_step[row] = step",
+             "                    w_rec[k] += 1",
+             "                    if w_rec[k] == w_n[k]:",
+             "                        w_status[k] = 0",
+             "                        finished = True")
+
+
+def _window_ends(src: _Source) -> None:
+    """A window past its t_end or its step limit ends: OK if full, else WINDOW_INCOMPLETE."""
+    src.emit("        if time > min_tend or step >= min_max:",
+             "            for k in range(n_windows):",
+             "                if w_status[k] == -1 and (time > w_tend[k] or step >= w_max[k]):",
+             "                    w_status[k] = 0 if w_rec[k] == w_n[k] else 2",
+             "                    finished = True")
+
+
+def _finished_windows(src: _Source) -> None:
+    """The final state and step count of the windows that ended in this step, and the next
+    window end of those still recording."""
+    src.emit("        if finished:",
+             "            for k in range(n_windows):",
+             "                if w_status[k] >= 0 and w_steps[k] < 0:",
+             "                    lane = w_lane[k]",
+             "                    w_steps[k] = step")
+    _final_state(src, 20, "lane")
+    src.emit("                    running -= 1",
+             "                    lane_windows[lane] -= 1",
+             "            min_tend = np.inf",
+             "            min_max = np.iinfo(np.int64).max")
+    _next_window_end(src, 12)
 
 
 def _unique_loop_names(lines):
     """Give every loop (and block-local) variable of the generated source its own name:
     numba's SSA reconstruction costs a sweep over the whole function per reassigned name."""
-    import re
     out = list(lines)
     counter = 0
     for i, line in enumerate(out):
