@@ -9,6 +9,7 @@ import textwrap
 
 import pytest
 
+from thesis_repro.config.loader import SCHEMA_DIR, read_yaml
 from thesis_repro.errors import ConfigError
 from thesis_repro.report.forensics import forensics_section
 from thesis_repro.reproduction.run_plan.resolution import build_plan
@@ -69,12 +70,37 @@ def test_product_and_windows_multiply(project_config, tmp_path):
     ("      - name: moduli\n", "      - name: moduli\n        set: {t_skip: [0.8]}\n"),      # window as physics
     ("      - {t_skip: 0.9}", "      - {bdamp: 3}"),                      # physics as a window
     ("    block: elastomer_1\n", "    block: elastomer_1\n    colour: red\n"),             # unknown field
+    ("speeds_rpm: [4500]", "speeds_rpm: [true]"),                       # a bool is not a speed
+    ("      - name: moduli\n", "      - name: moduli\n        set: {bdamp: []}\n"),      # no values
+    ("      - name: moduli\n", "      - name: ' '\n"),                   # a blank name
+    ("    block: elastomer_1\n", "    block: elastomer_1\n    cases_per_job: 0\n"),     # not a positive count
+    ("    block: elastomer_1\n", "    block: elastomer_1\n    cases_per_job: true\n"),  # a bool is not a count
 ])
 def test_bad_space_is_refused_naming_the_field(project_config, tmp_path, old, new):
     assert old in SMALL
     with pytest.raises(ConfigError) as error:
         load_spaces(project_config, _space(tmp_path / "s", SMALL.replace(old, new, 1)), runs=["elastomer_1"])
     assert "space.yaml" in str(error.value) and "\n" not in str(error.value)
+
+
+@pytest.mark.parametrize("old, new, words", [
+    ("      - {t_skip: 0.9}", "      - {bdamp: 3}",
+     ["windows.1.bdamp", "is not one of ['t_skip', 'window', 'revolutions']"]),
+    ("    block: elastomer_1\n", "    block: elastomer_1\n    colour: red\n",
+     ["'colour' was unexpected", "allowed: block, candidates, cases_per_job, description, design"]),
+    ("      - name: moduli\n", "      - name: moduli\n        set: {t_skip: [0.8]}\n",
+     ["candidates.0.set", "'t_skip' changes only the output window"]),
+])
+def test_a_refusal_names_the_field_and_the_allowed_values(project_config, tmp_path, old, new, words):
+    with pytest.raises(ConfigError) as error:
+        load_spaces(project_config, _space(tmp_path / "s", SMALL.replace(old, new, 1)), runs=["elastomer_1"])
+    for word in words:
+        assert word in str(error.value)
+
+
+def test_the_schema_knows_the_window_keys():
+    schema = read_yaml(SCHEMA_DIR / "forensics.schema.yaml")
+    assert tuple(schema["$defs"]["window"]["propertyNames"]["enum"]) == WINDOW_KEYS
 
 
 def test_the_small_space_itself_is_accepted(project_config, tmp_path):  # control for the refusals above

@@ -121,16 +121,45 @@ def validate_against_schema(document: object, schema_name: str, source: str,
                             key_sources: dict[str, str] | None = None) -> None:
     """Validate ``document`` with ``thesis_repro/config/schemas/<schema_name>.schema.yaml``.
 
-    Raises :class:`ConfigError` listing every violation as ``source: field: message``; a
-    top-level key of ``key_sources`` is named by its own source (e.g. ``snakemake --config``).
+    Raises :class:`ConfigError` listing every violation as ``source: field: message`` (one
+    violation on one line, several one per line); a top-level key of ``key_sources`` is named
+    by its own source (e.g. ``snakemake --config``). The message names the allowed fields of a
+    mapping with an unknown one, and adds the ``description`` of the value's schema where it
+    has one (what the field must be).
     """
     validator = _validator(schema_name, tuple((name, id(module)) for name, module in absorber_types().items()))
-    errors = sorted(validator.iter_errors(document), key=lambda e: list(map(str, e.absolute_path)))
+    errors = sorted(validator.iter_errors(document), key=lambda e: list(map(str, _error_path(e))))
     if errors:
         key_sources = key_sources or {}
         lines = [f"{key_sources.get(next(iter(e.absolute_path), None), source)}: "
-                 f"{_field_path(e.absolute_path)}: {e.message}" for e in errors]
-        raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines))
+                 f"{_field_path(_error_path(e))}: {_error_message(e)}" for e in errors]
+        raise ConfigError("invalid configuration: " + lines[0] if len(lines) == 1 else
+                          "invalid configuration:\n  " + "\n  ".join(lines))
+
+
+def read_document(path: Path | str, schema_name: str, document: object = None) -> object:
+    """The configuration file ``path`` (or the in-memory ``document`` named by it), validated
+    against its schema :func:`validate_against_schema` (every reader of a configuration file
+    calls this: one validation for all); what a schema cannot express (cross references) the
+    reader checks afterwards."""
+    document = read_yaml(Path(path)) if document is None else document
+    validate_against_schema(document, schema_name, str(path))
+    return document
+
+
+def _error_path(error: jsonschema.ValidationError) -> list:
+    """The field of ``error``; a key that is not a valid name (``propertyNames``) is its own field."""
+    path = list(error.absolute_path)
+    return [*path, error.instance] if "propertyNames" in error.absolute_schema_path else path
+
+
+def _error_message(error: jsonschema.ValidationError) -> str:
+    """jsonschema's message of ``error``, with the allowed fields of a mapping that has an unknown
+    one, or the ``description`` of the value's schema."""
+    if error.validator == "additionalProperties" and error.validator_value is False:
+        return f"{error.message}; allowed: {', '.join(sorted(map(str, error.schema.get('properties', {}))))}"
+    description = error.schema.get("description") if error.validator != "required" else None
+    return f"{error.message} ({description})" if isinstance(description, str) else error.message
 
 
 def _typed(text: str, schema: dict) -> object:

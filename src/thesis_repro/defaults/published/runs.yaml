@@ -23,7 +23,9 @@
 # workflow/rules/simulate.smk to results/runs/{fidelity}/{design}/{variant}/{rpm}.nc.
 # Runs of absorber types that do not exist yet name them in `requires`; their cells are
 # reported as pending until the designs are defined in config/designs.yaml.
-# Validated by thesis_repro.runs (thesis-repro diff and every Snakemake run).
+# Validated against src/thesis_repro/config/schemas/runs.schema.yaml, then against the workflow
+# configuration and the published tables (thesis_repro.reproduction.run_plan), by thesis-repro diff
+# and every Snakemake run.
 
 fidelity: thesis          # the fidelity these configurations are meant for
 

@@ -1,5 +1,7 @@
 """Loading and validation of the declared search spaces (``config/forensics/{block}.yaml``), before
-anything runs: every error names the file, the entry and the field."""
+anything runs: their structure against ``src/thesis_repro/config/schemas/forensics.schema.yaml``,
+then against the workflow configuration and the runs file; every error names the file, the entry
+and the field."""
 
 from __future__ import annotations
 
@@ -8,68 +10,26 @@ from dataclasses import replace
 from pathlib import Path
 
 from thesis_repro.config.case import case_config, override_keys
-from thesis_repro.config.loader import read_yaml
+from thesis_repro.config.loader import read_document
 from thesis_repro.errors import ConfigError
 from thesis_repro.studies.forensics.space import CASES_PER_JOB, FORENSICS_DIR, WINDOW_KEYS, Candidate, SearchSpace
 
-_SPACE_KEYS = {"block", "speeds_rpm", "design", "description", "windows", "candidates", "cases_per_job"}
-_ENTRY_KEYS = {"name", "set", "together", "windows"}
+
+def _windows(value: list) -> list[tuple]:
+    return [tuple(window.items()) for window in value]
 
 
-def _values(value, where: str) -> list:
-    if not isinstance(value, list) or not value:
-        raise ConfigError(f"{where}: must be a non-empty list of values")
-    for item in value:
-        if isinstance(item, (dict, list)) or item is None:
-            raise ConfigError(f"{where}: {item!r} is not a scalar value (number, true/false or a name)")
-    return value
-
-
-def _window(value, where: str) -> tuple[tuple[str, object], ...]:
-    if not isinstance(value, dict) or not value:
-        raise ConfigError(f"{where}: a window is a mapping of {', '.join(WINDOW_KEYS)} to values, e.g. {{t_skip: 0.7}}")
-    for key, item in value.items():
-        if key not in WINDOW_KEYS:
-            raise ConfigError(f"{where}: {key!r} is not a window setting; allowed: {', '.join(WINDOW_KEYS)}")
-        _values([item], f"{where}.{key}")
-    return tuple(value.items())
-
-
-def _windows(value, where: str) -> list[tuple]:
-    if not isinstance(value, list) or not value:
-        raise ConfigError(f"{where}: must be a non-empty list of windows, e.g. [{{t_skip: 0.7}}]")
-    return [_window(w, f"{where}[{i}]") for i, w in enumerate(value)]
-
-
-def _entry_candidates(entry, where: str, design: str, default_windows: list, allowed: set) -> list[Candidate]:
-    if not isinstance(entry, dict):
-        raise ConfigError(f"{where}: must be a mapping with keys among: {', '.join(sorted(_ENTRY_KEYS))}")
-    for key in entry:
-        if key not in _ENTRY_KEYS:
-            raise ConfigError(f"{where}: unknown field {key!r}; allowed: {', '.join(sorted(_ENTRY_KEYS))}")
-    name = entry.get("name")
-    if not isinstance(name, str) or not name.strip():
-        raise ConfigError(f"{where}.name: must be a non-empty text (what the entry varies)")
+def _entry_candidates(entry: dict, where: str, design: str, default_windows: list, allowed: set) -> list[Candidate]:
     axes: list[list[tuple]] = []
-    settings = entry.get("set") or {}
-    if not isinstance(settings, dict):
-        raise ConfigError(f"{where}.set: must map override keys to lists of values")
-    for key, values in settings.items():
+    for key, values in (entry.get("set") or {}).items():
         _check_key(key, f"{where}.set", allowed)
-        axes.append([((key, v),) for v in _values(values, f"{where}.set.{key}")])
-    together = entry.get("together") or []
-    if not isinstance(together, list):
-        raise ConfigError(f"{where}.together: must be a list of axes, each a list of mappings KEY: VALUE")
-    for index, axis in enumerate(together):
-        here = f"{where}.together[{index}]"
-        if not isinstance(axis, list) or not axis or not all(isinstance(a, dict) and a for a in axis):
-            raise ConfigError(f"{here}: must be a non-empty list of mappings KEY: VALUE (alternatives)")
+        axes.append([((key, v),) for v in values])
+    for index, axis in enumerate(entry.get("together") or []):
         for alternative in axis:
-            for key, value in alternative.items():
-                _check_key(key, here, allowed)
-                _values([value], f"{here}.{key}")
+            for key in alternative:
+                _check_key(key, f"{where}.together.{index}", allowed)
         axes.append([tuple(a.items()) for a in axis])
-    windows = _windows(entry["windows"], f"{where}.windows") if "windows" in entry else default_windows
+    windows = _windows(entry["windows"]) if "windows" in entry else default_windows
     candidates = []
     for combination in itertools.product(*axes):
         chosen = tuple(item for part in combination for item in part)
@@ -77,7 +37,7 @@ def _entry_candidates(entry, where: str, design: str, default_windows: list, all
         if len(set(keys)) != len(keys):
             raise ConfigError(f"{where}: a key is set twice in one candidate ({', '.join(keys)})")
         for window in windows:
-            candidates.append(Candidate(design, chosen, window, name.strip()))
+            candidates.append(Candidate(design, chosen, window, entry["name"].strip()))
     return candidates
 
 
@@ -96,15 +56,7 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
     parameter, solver setting or switch of the design, a duplicate candidate.
     """
     source = str(path)
-    document = read_yaml(Path(path))
-    if not isinstance(document, dict):
-        raise ConfigError(f"{source}: must be a mapping with keys among: {', '.join(sorted(_SPACE_KEYS))}")
-    for key in document:
-        if key not in _SPACE_KEYS:
-            raise ConfigError(f"{source}: unknown field {key!r}; allowed: {', '.join(sorted(_SPACE_KEYS))}")
-    for key in ("block", "speeds_rpm", "design", "windows", "candidates"):
-        if key not in document:
-            raise ConfigError(f"{source}: required field {key!r} is missing")
+    document = read_document(path, "forensics")
     block = document["block"]
     if published_speeds is not None and block not in published_speeds:
         raise ConfigError(f"{source}: block: {block!r} is not a run of the runs file; allowed: "
@@ -114,23 +66,17 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
         raise ConfigError(f"{source}: design: {design!r} is not defined in {config['sources']['designs']}; "
                           f"allowed: {', '.join(sorted(config['design_table']))}")
     speeds = document["speeds_rpm"]
-    if not isinstance(speeds, list) or not speeds:
-        raise ConfigError(f"{source}: speeds_rpm: must be a non-empty list of rev/min")
     resolved = []
     for rpm in speeds:
-        speed = next((r for r in config["speeds_rpm"] if r == rpm and not isinstance(rpm, bool)), None)
+        speed = next((r for r in config["speeds_rpm"] if r == rpm), None)
         if speed is None:
             raise ConfigError(f"{source}: speeds_rpm: {rpm!r} is not among the workflow's speeds_rpm "
                               f"({', '.join(map(str, config['speeds_rpm']))})")
         resolved.append(speed)
-    per_job = document.get("cases_per_job", CASES_PER_JOB)
-    if isinstance(per_job, bool) or not isinstance(per_job, int) or per_job < 1:
-        raise ConfigError(f"{source}: cases_per_job: {per_job!r} must be a positive integer")
+    per_job = int(document.get("cases_per_job", CASES_PER_JOB))
     entries = document["candidates"]
-    if not isinstance(entries, list) or not entries:
-        raise ConfigError(f"{source}: candidates: must be a non-empty list of entries")
     allowed = set(override_keys(case_config(config, design, resolved[0], fidelity))) - {"rpm", *WINDOW_KEYS}
-    windows = _windows(document["windows"], f"{source}: windows")
+    windows = _windows(document["windows"])
     base = case_config(config, design, resolved[0], fidelity)
     paths = override_keys(base)
 
@@ -143,7 +89,7 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
     candidates: list[Candidate] = []
     seen: dict[str, str] = {}
     for index, entry in enumerate(entries):
-        where = f"{source}: candidates[{index}]"
+        where = f"{source}: candidates.{index}"
         for candidate in _entry_candidates(entry, where, design, windows, allowed):
             candidate = replace(candidate, changes=tuple((k, v) for k, v in candidate.settings if configured(k) != v))
             if candidate.id in seen:
