@@ -223,8 +223,9 @@ def _identifier(text: str) -> str:
     return re.sub(r"\W", "_", text)
 
 
-#: Budget per RK4 step for a job's runtime: 3 x the 0.67 µs measured for float64 on an idle
-#: project machine (benchmarks/kernel.py; float32: 0.54 µs), for a loaded or slower node.
+#: Budget per RK4 case-step for a job's runtime [µs]: about 3 x the measured job-level cost (0.61 µs
+#: thesis, 0.55 µs corrected per case-step in the full reproduction; one case alone in a kernel
+#: 0.71 µs float32 and 0.75 µs float64: README, docs/cluster.md), for a loaded or slower node.
 RUNTIME_US_PER_STEP = 2.0
 #: Budget for a job's start-up (Snakemake inside the allocation, imports, numba cache: 7-11 s
 #: measured under Slurm here, 3-4 s locally) and its file writing.
