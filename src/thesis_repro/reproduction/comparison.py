@@ -203,8 +203,9 @@ class DesignComparison:
                          "baseline_in", "change", "verdict", "status", "reason"])
         for row in self.rows:
             writer.writerow([self.source, self.fidelity, self.baseline, row.design, f"{row.rpm:g}", row.point,
-                             row.statistic, _number(row.value), _number(row.baseline_value), _number(row.relative),
-                             change_text(row.relative, self.baseline), row.status, row.reason])
+                             row.statistic, csv_number(row.value), csv_number(row.baseline_value),
+                             csv_number(row.relative), change_text(row.relative, self.baseline), row.status,
+                             row.reason])
         return out.getvalue()
 
     def to_json(self) -> str:
@@ -237,7 +238,8 @@ def summary_text(summary: DesignSummary, baseline: str) -> str:
             f"{summary.mean_baseline:.6f} in: {change_text(summary.mean_relative, baseline)}")
 
 
-def _number(value: float | None) -> str:
+def csv_number(value: float | None) -> str:
+    """A number as a CSV cell: exact (``repr`` round-trips), empty when there is none."""
     return "" if value is None else repr(float(value))
 
 

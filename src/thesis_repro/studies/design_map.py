@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from thesis_repro.config.design_grid import DesignGrid
-from thesis_repro.reproduction.comparison import STATISTICS, change_text, compare_runs
+from thesis_repro.reproduction.comparison import STATISTICS, change_text, compare_runs, csv_number
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.spectral import THESIS_POINTS
 
@@ -107,8 +107,8 @@ class GridStudy:
             for cell in m.cells:
                 values = self.grid.values_of(cell.design)
                 writer.writerow([m.fidelity, f"{m.speed_range[0]:g}", f"{m.speed_range[1]:g}", m.point, m.statistic,
-                                 cell.design, *(repr(values[n]) for n in names), _number(cell.mean_value),
-                                 _number(cell.mean_baseline), _number(cell.relative), cell.n_speeds,
+                                 cell.design, *(repr(values[n]) for n in names), csv_number(cell.mean_value),
+                                 csv_number(cell.mean_baseline), csv_number(cell.relative), cell.n_speeds,
                                  cell.n_range_speeds, cell.status])
         return out.getvalue()
 
@@ -131,10 +131,6 @@ class GridStudy:
                                          "(lower is better); best = lowest change among designs compared at "
                                          "every speed of the range",
                            "best": best, "reasons": self.reasons}, indent=1) + "\n"
-
-
-def _number(value: float | None) -> str:
-    return "" if value is None else repr(float(value))
 
 
 def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
