@@ -25,10 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
-from thesis_repro.config.loader import DEFAULTS_DIR, check_finite, read_yaml, validate_against_schema
+from thesis_repro.config.loader import DEFAULTS_DIR, check_finite, read_document
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.reproduction.run_plan.plan import RUNS_FILE
+from thesis_repro.reproduction.run_plan.validation import read_runs_document
 
 #: The report configuration of the repository.
 REPORT_SETTINGS_FILE = DEFAULTS_DIR / "report.yaml"
@@ -153,12 +154,9 @@ def load_report_settings(config: dict, path: Path | str | None = None,
     """
     path = report_settings_file(config) if path is None else path
     source = str(path)
-    document = read_yaml(Path(path))
-    validate_against_schema(document, "report", source)  # the structure, types and ranges
+    document = read_document(path, "report")  # the structure, types and ranges
     check_finite(document, source)
-    runs_document = read_yaml(Path(runs_file))
-    if not isinstance(runs_document, dict) or "runs" not in runs_document or "fidelity" not in runs_document:
-        raise ConfigError(f"{runs_file}: not a runs file (needs 'fidelity' and 'runs')")
+    runs_document = read_runs_document(runs_file)
     if runs_document["fidelity"] not in config["fidelity_table"]:
         raise ConfigError(f"{runs_file}: fidelity {runs_document['fidelity']!r} is not defined")
     ablation_speeds, groups = _ablation(document["ablation"], f"{source}: ablation", config, runs_document)
