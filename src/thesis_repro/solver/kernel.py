@@ -24,12 +24,14 @@ coefficients that all lanes share baked in as typed constants, the others read f
 per-lane rows of ``B``. The source is written to a cache directory under a hash of its
 specification and imported; numba's ``cache=True`` then keeps the machine code on disk,
 so each specialisation compiles once per machine (:func:`compiled_kernel`).
+
 The generated ``run`` stays ONE function for the reasons above; its generator is an emitter
 (:class:`_Source`, the constants and offsets the code names) with one short function per phase of
-``run``, in order: prologue, initial forces, step times, piston forces, stage forces, the stages
-(stage state, element loads, point equations, couplings, accelerations), update, divergence,
-sampling, window ends, finished windows. ``tests/solver/test_generated_source.py`` pins the
-sources of a representative set of specialisations byte for byte.
+``run``, in order: prologue, initial forces, first window end, step times, piston forces, stage
+forces, the stages (stage state, element loads, point equations, couplings, accelerations),
+update, divergence, sampling, window ends, finished windows.
+``tests/solver/test_generated_source.py`` pins the sources of a representative set of
+specialisations byte for byte.
 
 **Exact divisions.** The divisions of the derivative and of the update are by constants
 (``g C − P²``, masses and inertias, the listing's ``6``). In float32 a constant divisor
@@ -324,8 +326,8 @@ def generate_source(spec: Spec) -> str:
     """Python source of the compiled kernel for ``spec`` (function ``run``; see :func:`integrate`):
     the phases of one ``run`` in order, then the module head with the constants they named."""
     src = _Source(spec)
-    for phase in (_prologue, _initial_forces, _step_times, _piston_forces, _stage_forces, _stages, _update,
-                  _divergence, _sampling, _window_ends, _finished_windows):
+    for phase in (_prologue, _initial_forces, _first_window_end, _step_times, _piston_forces, _stage_forces,
+                  _stages, _update, _divergence, _sampling, _window_ends, _finished_windows):
         phase(src)
     src.emit("    return step")
     return "\n".join(_module_head(src) + _unique_loop_names(src.lines)) + "\n"
@@ -404,16 +406,20 @@ def _prologue(src: _Source) -> None:
 
 
 def _initial_forces(src: _Source) -> None:
-    """The piston forces the first stage sees (the listing's Fcrwp of t_start, or zero), the
-    per-stage force table, and the first window end."""
+    """The piston forces the first stage sees (the listing's Fcrwp of t_start, or zero) and the
+    per-stage force table."""
     n_pist = len(src.spec.piston_points)
     src.emit("    if not first_stage_zero_force:",
              "        for g in range(n_groups):",
              "            crank_angle = time * group_speed[g] * two * fp.pi / sixty",
              f"            for k in range({n_pist}):",
              "                gforce[2, g, k] = connecting_rod_force(crank_angle + phases[k], fp)",
-             f"    fstage = np.zeros((4, {max(n_pist, 1)}), dtype=group_speed.dtype)",
-             "    min_tend = w_tend[0]",
+             f"    fstage = np.zeros((4, {max(n_pist, 1)}), dtype=group_speed.dtype)")
+
+
+def _first_window_end(src: _Source) -> None:
+    """The earliest window end before the first step, and the step counter."""
+    src.emit("    min_tend = w_tend[0]",
              "    min_max = w_max[0]")
     _next_window_end(src, 4)
     src.emit("    step = 0")
