@@ -138,10 +138,10 @@ def validate_against_schema(document: object, schema_name: str, source: str,
 
 
 def read_document(path: Path | str, schema_name: str, document: object = None) -> object:
-    """The configuration file ``path`` (or the in-memory ``document`` named by it), validated
-    against its schema :func:`validate_against_schema` (every reader of a configuration file
-    calls this: one validation for all); what a schema cannot express (cross references) the
-    reader checks afterwards."""
+    """The configuration file ``path`` (or the in-memory ``document`` named by it), validated by
+    :func:`validate_against_schema` against its schema ``schema_name`` (how the runs file, the
+    report settings and the forensic search spaces are read); what a schema cannot express, the
+    cross references, the reader checks afterwards."""
     document = read_yaml(Path(path)) if document is None else document
     validate_against_schema(document, schema_name, str(path))
     return document
