@@ -19,7 +19,7 @@ import argparse
 import time
 
 from thesis_repro.provenance.run_crate import build_run_crate
-from thesis_repro.provenance.verify import verify
+from thesis_repro.provenance.verify.command import verify
 
 
 def main() -> None:

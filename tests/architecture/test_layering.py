@@ -125,6 +125,7 @@ SPLIT_PACKAGES = {
     "thesis_repro.reproduction.diff": ("cells", "compute", ("markdown", "csv_table", "json_document"), "files"),
     "thesis_repro.studies.forensics": ("space", ("loading", "cases"), "ranking"),
     "thesis_repro.cli.runs": ("presentation", "commands"),
+    "thesis_repro.provenance.verify": ("source", ("hashes", "rerun"), "command"),
     "thesis_repro.jobs": ("guard", ("simulation", "tables", "beyond", "forensics", "robustness", "crate"), "pages"),
 }
 

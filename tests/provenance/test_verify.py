@@ -14,7 +14,8 @@ import pytest
 from thesis_repro.cli.main import main
 from thesis_repro.provenance import project
 from thesis_repro.provenance.run_crate import build_run_crate
-from thesis_repro.provenance.verify import Case, sample
+from thesis_repro.provenance.verify.rerun import sample
+from thesis_repro.provenance.verify.source import Case
 
 CASE = "runs/thesis/ideal_10/5500.nc"
 

@@ -14,7 +14,7 @@ from thesis_repro.errors import ConfigError
 from thesis_repro.provenance import project
 from thesis_repro.provenance.repository_crate import repository_text, stale_repository_crate
 from thesis_repro.provenance.run_crate import build_run_crate
-from thesis_repro.provenance.verify import verify
+from thesis_repro.provenance.verify.command import verify
 
 EXIT_STALE = 1
 
