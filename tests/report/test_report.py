@@ -16,9 +16,8 @@ from thesis_repro.errors import ConfigError
 from thesis_repro.report.build import build_report
 from thesis_repro.report.catalogue import FIGURES, TABLES
 from thesis_repro.report.footer import workflow_config_hash
-from thesis_repro.report.model_tables import mass_table
-from thesis_repro.report.spectrum_features import drift_ratio, increases_at, psplot_test_signal, spectral_peaks
 from thesis_repro.reproduction.diff.markdown import percent
+from thesis_repro.reproduction.model_tables import mass_table
 from thesis_repro.reproduction.results import Case
 from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import amplitude_spectrum
@@ -35,6 +34,7 @@ from thesis_repro.studies.conclusions import (
 )
 from thesis_repro.studies.elastomer_divergence import rk4_amplification
 from thesis_repro.studies.settings import load_report_settings
+from thesis_repro.studies.spectrum_features import drift_ratio, increases_at, psplot_test_signal, spectral_peaks
 
 
 @pytest.fixture(scope="module")

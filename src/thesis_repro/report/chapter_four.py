@@ -14,16 +14,16 @@ from thesis_repro.report.catalogue import FIGURES, FREE_END_ONLY, STATISTIC_FIGU
 from thesis_repro.report.chapter_two import FREE_END_RPM, not_computed_figure
 from thesis_repro.report.document import Figure, Section, text
 from thesis_repro.report.numeric_tables import thesis_table
-from thesis_repro.report.spectrum_features import (
+from thesis_repro.reproduction.diff.compute import Diff
+from thesis_repro.reproduction.results import Case, ResultSet
+from thesis_repro.spectral import THESIS_BAND_HZ, THESIS_POINTS, amplitude_spectrum
+from thesis_repro.studies.spectrum_features import (
     drift_ratio,
     increases_at,
     largest_peak_near,
     psplot_test_signal,
     spectral_peaks,
 )
-from thesis_repro.reproduction.diff.compute import Diff
-from thesis_repro.reproduction.results import Case, ResultSet
-from thesis_repro.spectral import THESIS_BAND_HZ, THESIS_POINTS, amplitude_spectrum
 
 #: Speeds of Figure 21 (the thesis: "all the speeds were not included in the interest of clarity").
 FIGURE_21_RPM = (1500, 3000, 4500, 5500)

@@ -14,10 +14,10 @@ from thesis_repro.model.excitation import connecting_rod_force, force_parameters
 from thesis_repro.report import figures
 from thesis_repro.report.catalogue import FIGURES, NOT_COMPUTED, TABLES
 from thesis_repro.report.document import Figure, Section, Table, text
-from thesis_repro.report.model_tables import mass_table, state_numbering
-from thesis_repro.report.spectrum_features import dominant_frequency, drift_ratio
+from thesis_repro.reproduction.model_tables import mass_table, state_numbering
 from thesis_repro.reproduction.published import load_published
 from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.studies.spectrum_features import dominant_frequency, drift_ratio
 
 #: The thesis's crank index ("a 0-180-180-0 cylinder index design", Chapter Two), in the
 #: order of the piston points.

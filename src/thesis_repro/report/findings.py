@@ -12,19 +12,19 @@ from pathlib import Path
 from thesis_repro.errors import TrackingError
 from thesis_repro.report.chapter_two import FREE_END_RPM
 from thesis_repro.report.document import Cell, Section, Table, text
-from thesis_repro.report.evidence import kernel_speed, spread, window_artefacts
-from thesis_repro.report.model_tables import mass_table
 from thesis_repro.report.numeric_tables import FLAG_NAMES
-from thesis_repro.report.spectrum_features import drift_ratio, largest_peak_near
 from thesis_repro.reproduction.diff.compute import Diff
 from thesis_repro.reproduction.diff.markdown import percent
+from thesis_repro.reproduction.model_tables import mass_table
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan.plan import KINDS
 from thesis_repro.spectral import band_bins, frequency_resolution_hz
 from thesis_repro.storage.layout import display_path
 from thesis_repro.storage.tracking import Store, default_db_path
 from thesis_repro.studies.ablation import ablated_switches, ablation_speeds, baseline_diff, override_text, read_ablation
+from thesis_repro.studies.findings_evidence import kernel_speed, spread, window_artefacts
 from thesis_repro.studies.settings import ReportSettings
+from thesis_repro.studies.spectrum_features import drift_ratio, largest_peak_near
 
 NOT_COMPUTED = "not computed yet: run <code>snakemake -j2</code>"
 

@@ -1,4 +1,5 @@
-"""Small spectral computations of the report, on top of :mod:`thesis_repro.spectral`.
+"""Small spectral computations behind the report's figures and findings, on top of
+:mod:`thesis_repro.spectral` (the report renders their numbers; it computes none).
 
 Units: time in s, frequency in Hz, displacement and FFT amplitude in inch (PSPlot
 convention: plain |X_k| of the 4096-sample DFT at the assumed 5000 Hz).

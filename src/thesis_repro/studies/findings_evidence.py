@@ -1,4 +1,5 @@
-"""Computations behind the findings section: each returns numbers from our own results.
+"""Computations behind the report's findings section (:mod:`thesis_repro.report.findings`):
+each returns numbers from our own results; the report only renders them.
 
 Relative changes are dimensionless (|a/b − 1|); speeds in rev/min; statistics in inch.
 """
