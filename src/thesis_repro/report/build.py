@@ -17,14 +17,13 @@ import jinja2
 from markupsafe import Markup
 
 from thesis_repro.errors import ConfigError
-from thesis_repro.report import figures
 from thesis_repro.report.beyond import Beyond
 from thesis_repro.report.catalogue import FIGURES, TABLES
 from thesis_repro.report.chapter_four import chapter_four, chapter_three
 from thesis_repro.report.chapter_two import chapter_two
 from thesis_repro.report.corrected import Corrected
 from thesis_repro.report.designs_against_baseline import designs_against_baseline
-from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
+from thesis_repro.report.document import Cell, Figure, Section, SvgIds, Table, Text, text
 from thesis_repro.report.findings import Findings, tracked_runs
 from thesis_repro.report.footer import collect
 from thesis_repro.report.forensics import forensics_section
@@ -96,9 +95,9 @@ def _cell(value) -> dict:
     return {"text": "" if value is None else str(value), "sub": "", "css": "", "mark": ""}
 
 
-def _block(block) -> dict:
+def _block(block, ids: SvgIds) -> dict:
     if isinstance(block, Figure):
-        return {"kind": "figure", "item": block}
+        return {"kind": "figure", "item": block, "svg": ids.inline(block.svg) if block.svg else ""}
     if isinstance(block, Table):
         rows = [{"heading": row} if isinstance(row, str) else {"cells": [_cell(c) for c in row]} for row in block.rows]
         return {"kind": "table", "item": block, "rows": rows, "width": max(len(block.columns), 1)}
@@ -107,10 +106,10 @@ def _block(block) -> dict:
     raise TypeError(f"not a report block: {block!r}")
 
 
-def _section(section: Section, level: int = 2) -> dict:
+def _section(section: Section, ids: SvgIds, level: int = 2) -> dict:
     return {"anchor": section.anchor, "title": section.title, "level": min(level, 6),
-            "blocks": [_block(b) for b in section.blocks],
-            "subsections": [_section(s, level + 1) for s in section.subsections]}
+            "blocks": [_block(b, ids) for b in section.blocks],
+            "subsections": [_section(s, ids, level + 1) for s in section.subsections]}
 
 
 def _numbered(sections: list[Section]) -> tuple[dict[str, str], dict[str, str]]:
@@ -142,8 +141,10 @@ LEAD = Markup(
 
 def render(sections: list[Section], provenance, title: str, lead: Markup = LEAD, catalogue: bool = True) -> str:
     """The page's HTML: ``title``, the ``lead`` paragraph (trusted HTML), the contents (with the
-    thesis's tables and figures when ``catalogue``), the sections and the provenance footer."""
+    thesis's tables and figures when ``catalogue``), the sections and the provenance footer.
+    The page numbers its own figures' SVG ids (:class:`~thesis_repro.report.document.SvgIds`)."""
     tables, figures = _numbered(sections)
+    ids = SvgIds()
     environment = jinja2.Environment(loader=jinja2.PackageLoader("thesis_repro.report", "templates"),
                                      autoescape=jinja2.select_autoescape(["html", "j2"]),
                                      undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
@@ -151,7 +152,8 @@ def render(sections: list[Section], provenance, title: str, lead: Markup = LEAD,
                 "figures": [(n, FIGURES[n], figures.get(str(n))) for n in sorted(FIGURES)] if catalogue else [],
                 "sections": [(s.anchor, s.title, [(sub.anchor, sub.title) for sub in s.subsections])
                              for s in sections]}
-    return environment.get_template(TEMPLATE).render(title=title, lead=lead, sections=[_section(s) for s in sections],
+    return environment.get_template(TEMPLATE).render(title=title, lead=lead,
+                                                     sections=[_section(s, ids) for s in sections],
                                                      contents=contents, provenance=provenance)
 
 
@@ -178,7 +180,6 @@ def build_report(config: dict, results_dir: Path | str, output: Path | str,
         raise ConfigError(f"{results_dir}: no computed results (no tables/ directory or no {DIFF_JSON}): run "
                           f"`snakemake -j2` first, or pass --results DIR")
     settings = load_report_settings(config, settings_file)
-    figures.restart_ids()
     plan = build_plan(config)
     diff = read_diff(results_dir / DIFF_JSON, plan)  # as the diff rule wrote it
     results = ResultSet(config, results_dir, plan)

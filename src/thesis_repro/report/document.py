@@ -4,11 +4,14 @@ Every part of the report (the thesis's tables and figures, the findings, the cor
 physics, the analyses beyond the thesis) is a function returning :class:`Section` objects;
 the page template (``templates/``) renders them. Anchors are stable ids: ``table-3``,
 ``figure-24``, ``section-findings`` …, so that the table of contents and the tests can find
-every thesis table and figure number.
+every thesis table and figure number. The SVG ids inside the figures are made unique by the
+page being rendered (:class:`SvgIds`, one counter per page).
 """
 
 from __future__ import annotations
 
+import itertools
+import re
 from dataclasses import dataclass, field
 
 from markupsafe import Markup, escape
@@ -82,3 +85,24 @@ class Section:
     title: str
     blocks: list = field(default_factory=list)
     subsections: list[Section] = field(default_factory=list)
+
+
+_ID_REFERENCE = re.compile(r'(\bid="|url\(#|href="#)([^")]+)')
+
+
+class SvgIds:
+    """The SVG id prefixes of one page: the page's N-th inlined figure gets ``svgN-``.
+
+    matplotlib names the parts of every figure ``figure_1``, ``patch_1`` …, which would repeat
+    when several figures are inline in one page; a page numbers its own figures in the order it
+    shows them, so that a rebuilt page is identical whatever was built before it.
+    """
+
+    def __init__(self):
+        self._numbers = itertools.count(1)
+
+    def inline(self, svg: str) -> str:
+        """``svg`` with every id, and every reference to one (``url(#…)``, ``href="#…"``), prefixed
+        ``svgN-`` (N: the next number of this page)."""
+        number = next(self._numbers)
+        return _ID_REFERENCE.sub(lambda m: f"{m.group(1)}svg{number}-{m.group(2)}", svg)

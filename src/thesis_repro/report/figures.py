@@ -3,15 +3,13 @@
 Each function draws one kind of figure from data the caller passes and returns ``svg``
 markup. Published values, where the thesis tabulates them, are overlaid as open markers.
 Units: displacement and FFT amplitude in inch, frequency in Hz, speed in rev/min, time in s.
-The SVG ids are salted with a counter, so that several figures inline in one page never
-share an id and a rebuilt page is identical.
+Every SVG is drawn with one fixed id salt, so that a redrawn figure is identical; the page
+that inlines several figures makes their ids unique (:class:`thesis_repro.report.document.SvgIds`).
 """
 
 from __future__ import annotations
 
 import io
-import itertools
-import re
 
 import matplotlib
 
@@ -22,32 +20,24 @@ from matplotlib.lines import Line2D
 
 plt.rcParams.update({"svg.fonttype": "none", "font.size": 9, "axes.grid": True, "grid.alpha": 0.3})
 
-_SALT = [itertools.count(1)]
 COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-
-
-def restart_ids() -> None:
-    """Start the SVG id salt again (at the start of a page, so that a rebuilt page is identical)."""
-    _SALT[0] = itertools.count(1)
-
-
-_ID_REFERENCE = re.compile(r'(\bid="|url\(#|href="#)([^")]+)')
+#: The salt of the SVG ids matplotlib derives from a hash (without one it draws random ids).
+SVG_HASH_SALT = "thesis-repro"
 
 
 def to_svg(figure) -> str:
-    """SVG markup of a matplotlib figure (the figure is closed).
+    """SVG markup of a matplotlib figure (the figure is closed), from its ``<svg`` element on.
 
-    Every id of the figure, and every reference to one (``url(#…)``, ``href="#…"``), gets the
-    prefix ``svgN-`` (N counts the page's figures): matplotlib names the parts of every figure
-    ``figure_1``, ``patch_1`` …, which would repeat when several figures are inline in one page.
+    Its ids are matplotlib's (``figure_1``, ``patch_1`` …, and hashes salted with
+    :data:`SVG_HASH_SALT`), the same in every figure: the page that inlines several gives each
+    its own prefix (:class:`thesis_repro.report.document.SvgIds`).
     """
-    number = next(_SALT[0])
     buffer = io.StringIO()
-    with plt.rc_context({"svg.hashsalt": f"thesis-repro-{number}"}):
+    with plt.rc_context({"svg.hashsalt": SVG_HASH_SALT}):
         figure.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(figure)
     text = buffer.getvalue()
-    return _ID_REFERENCE.sub(lambda m: f"{m.group(1)}svg{number}-{m.group(2)}", text[text.index("<svg"):])
+    return text[text.index("<svg"):]
 
 
 def _axes(width=6.4, height=3.2):

@@ -174,7 +174,6 @@ def build_robustness_page(config: dict, outcomes_file: Path | str, output: Path 
     (atomically)."""
     outcomes = json.loads(Path(outcomes_file).read_text())
     output = Path(output)
-    figures.restart_ids()
     link = Path(os.path.relpath(report_file(config).resolve(), output.resolve().parent)).as_posix()
     results_dir = Path(outcomes_file).resolve().parent.parent
     title = "Robustness: do the conclusions survive an uncertain model?"

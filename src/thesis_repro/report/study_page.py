@@ -164,7 +164,6 @@ def build_study_page(config: dict, results_dir: Path | str, output: Path | str,
         write_text_atomic(study.to_csv(), table_output)
     if best_output is not None:
         write_text_atomic(study.to_json(), best_output)
-    figures.restart_ids()
     report = report_file(config)
     link = Path(os.path.relpath(report.resolve(), output.resolve().parent)).as_posix()
     files = [run_file(f, d, rpm) for f in study.fidelities for d in [grid.baseline, *grid.designs]
