@@ -13,9 +13,9 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.report import figures
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
-from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.studies.beyond_thesis import AGREEMENT
 
 #: Engine orders drawn as lines in the order-tracking figure.
@@ -41,9 +41,10 @@ def _skipped(data: xr.Dataset | None) -> list[Text]:
 
 
 class Beyond:
-    """Builds the section from ``{results}/beyond``."""
+    """Builds the subsections from ``{results}/beyond`` (the results of ``context``)."""
 
-    def __init__(self, results: ResultSet, reference: dict):
+    def __init__(self, context: ReportContext):
+        results, reference = context.results, context.settings.reference
         self.results = results
         self.reference = reference
         self.directory = results.results_dir / "beyond"
@@ -262,9 +263,15 @@ class Beyond:
                                  caption="Each tuned design's best J and the free end's, per speed range."))
         return Section("beyond-tuning", "Tuning the absorbers for a speed range", blocks)
 
-    def section(self, designs: list[str], tuned: list[str]) -> Section:
-        """The section; ``designs`` and ``tuned`` as for :meth:`tuning`."""
-        return Section("section-beyond", "Beyond the thesis", [
-            text("Analyses the thesis had no tool for (docs/beyond-the-thesis.md), for every design the workflow "
-                 "runs, on the corrected machine.")],
-            [self.modes(), self.campbell(), self.agreement(), self.sweep(), self.tuning(designs, tuned)])
+
+
+def section(context: ReportContext) -> Section:
+    """The section: modes, Campbell diagram, agreement, sweep, and the tuning of the report
+    settings' tuning designs (those the workflow runs are tuned)."""
+    settings = context.settings
+    designs, tuned = list(settings.tuning_designs), settings.tuned_designs(context.config)
+    beyond = Beyond(context)
+    return Section("section-beyond", "Beyond the thesis", [
+        text("Analyses the thesis had no tool for (docs/beyond-the-thesis.md), for every design the workflow "
+             "runs, on the corrected machine.")],
+        [beyond.modes(), beyond.campbell(), beyond.agreement(), beyond.sweep(), beyond.tuning(designs, tuned)])

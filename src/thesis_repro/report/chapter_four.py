@@ -1,4 +1,4 @@
-"""Chapters Three and Four of the report: Tables 3–11 and Figures 8–56 in the thesis's order.
+"""Chapter Four of the report: Tables 3–11 and Figures 13–56 in the thesis's order.
 
 Our curves are the thesis-fidelity cases of each printed block's run (:mod:`thesis_repro.reproduction.run_plan`:
 *as run*, the run that reproduces the table; *as printed*, the listing's own configuration,
@@ -11,11 +11,11 @@ from __future__ import annotations
 
 from thesis_repro.report import figures
 from thesis_repro.report.catalogue import FIGURES, FREE_END_ONLY, STATISTIC_FIGURES
-from thesis_repro.report.chapter_two import FREE_END_RPM, not_computed_figure
+from thesis_repro.report.chapter_two import FREE_END_RPM
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Figure, Section, text
 from thesis_repro.report.numeric_tables import thesis_table
-from thesis_repro.reproduction.diff.compute import Diff
-from thesis_repro.reproduction.results import Case, ResultSet
+from thesis_repro.reproduction.results import Case
 from thesis_repro.spectral import THESIS_BAND_HZ, THESIS_POINTS, amplitude_spectrum
 from thesis_repro.studies.spectrum_features import (
     drift_ratio,
@@ -52,9 +52,10 @@ def _missing_note(cases: list[Case]) -> str:
 
 
 class ChapterFour:
-    """Builds the sections of Chapters Three and Four from the diff and the results."""
+    """Builds the subsections of Chapter Four from the diff and the results of ``context``."""
 
-    def __init__(self, diff: Diff, results: ResultSet, reference: dict):
+    def __init__(self, context: ReportContext):
+        diff, results, reference = context.diff, context.results, context.settings.reference
         self.diff, self.results, self.reference = diff, results, reference
         self.plan = results.plan
         self.speeds = [float(r) for r in results.config["speeds_rpm"]]
@@ -276,17 +277,9 @@ class ChapterFour:
                        [thesis_table(self.diff, table), *self._table_figures(table)])
 
 
-def chapter_three() -> Section:
-    """Chapter Three: its figures are drawings (not regenerated, with the reason)."""
-    return Section("chapter-three", "Chapter Three: the absorber designs", [
-        text("Chapter Three's figures are drawings of the designs; the designs themselves are the entries of "
-             "<code>config/designs.yaml</code> (docs/fidelity-switches.md)."),
-        *(not_computed_figure(n) for n in range(8, 13))])
-
-
-def chapter_four(diff: Diff, results: ResultSet, reference: dict) -> Section:
+def section(context: ReportContext) -> Section:
     """Chapter Four: the free end, then Tables 3–11 with their figures."""
-    builder = ChapterFour(diff, results, reference)
+    builder = ChapterFour(context)
     return Section("chapter-four", "Chapter Four: results", [
         text("Every numeric table shows, per printed cell, the published value, ours <em>as run</em> (the run "
              "that reproduces the table, docs/reproduction-notes.md) and <em>as printed</em> (the Appendix A "

@@ -2,7 +2,8 @@
 configuration and the free-end run at 4000 rev/min.
 
 Figures 1–2 are drawn from ``config/model.yaml``; Figures 5–6 evaluate the excitation of
-:mod:`thesis_repro.model.excitation` (both the listing's and the exact π); Figure 7 is the
+:mod:`thesis_repro.model.excitation` (both the listing's and the exact π,
+:mod:`thesis_repro.reproduction.excitation_curves`); Figure 7 is the
 thesis-fidelity free-end response at 4000 rev/min of the run that reproduces the tables.
 """
 
@@ -10,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from thesis_repro.model.excitation import connecting_rod_force, force_parameters, gas_torque
 from thesis_repro.report import figures
 from thesis_repro.report.catalogue import FIGURES, NOT_COMPUTED, TABLES
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Figure, Section, Table, text
+from thesis_repro.reproduction.excitation_curves import connecting_rod_force_curves, gas_torque_curves
 from thesis_repro.reproduction.model_tables import mass_table, state_numbering
 from thesis_repro.reproduction.published import load_published
 from thesis_repro.reproduction.results import ResultSet
@@ -100,21 +102,9 @@ def table_two(model: dict) -> Table:
         f"listing's segment and Table 2's crank webs)."])
 
 
-def _excitation_curves(model: dict, function) -> tuple[np.ndarray, dict]:
-    excitation = model["excitation"]
-    degrees = np.linspace(0.0, 720.0, 7201)
-    curves = {}
-    for label, listing_pi in (("listing (π = 3.14159, printed breakpoints)", True),
-                              ("exact π, the text's breakpoints", False)):
-        parameters = force_parameters(excitation, np.float64, listing_pi=listing_pi)
-        radians = np.deg2rad(degrees) * (parameters.pi / np.pi)
-        curves[label] = np.array([function(angle, parameters) for angle in radians])
-    return degrees, curves
-
-
 def figure_five(model: dict) -> Figure:
     """Figure 5: the simplified gas torque over the 720° cycle."""
-    degrees, curves = _excitation_curves(model, gas_torque)
+    degrees, curves = gas_torque_curves(model)
     svg = figures.line_plot(degrees, curves, "crank angle (deg)", "gas torque (lbf·in)")
     return Figure("figure-5", FIGURES[5], svg, number="5", caption=(
         f"thesis_repro.model.excitation.gas_torque: Tmax = {model['excitation']['max_torque']:g} lbf·in sine for 180°, "
@@ -124,7 +114,7 @@ def figure_five(model: dict) -> Figure:
 
 def figure_six(model: dict) -> Figure:
     """Figure 6: the connecting-rod force over the 720° cycle (clipped at the pole)."""
-    degrees, curves = _excitation_curves(model, connecting_rod_force)
+    degrees, curves = connecting_rod_force_curves(model)
     limit = 4 * model["excitation"]["max_torque"]
     clipped = {label: np.clip(values, -limit, limit) for label, values in curves.items()}
     svg = figures.line_plot(degrees, clipped, "crank angle (deg)", "connecting-rod force (lbf)")
@@ -152,8 +142,9 @@ def figure_seven(results: ResultSet) -> Figure:
         f"half order component\"."))
 
 
-def chapter_two(config: dict, results: ResultSet) -> Section:
+def section(context: ReportContext) -> Section:
     """Chapter Two: Figures 1–7 and Tables 1–2."""
+    config, results = context.config, context.results
     model = config["model"]
     return Section("chapter-two", "Chapter Two: the crankshaft model", [
         text("Regenerated from <code>config/model.yaml</code> and the excitation code; Figure 7 from the "

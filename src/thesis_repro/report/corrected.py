@@ -1,5 +1,6 @@
 """The corrected physics: the comparison tables and figures under the corrected fidelity,
-and the evidence-based answer to "do Chapter Five's conclusions still hold?".
+and the evidence-based answer to "do Chapter Five's conclusions still hold?" (the verdicts of
+:mod:`thesis_repro.studies.conclusions`, rendered).
 
 For each statistics table of the thesis, its designs (the runs of its printed blocks) are
 shown as the workflow's corrected runs (float64, exact time, real moments, velocity damper,
@@ -11,12 +12,19 @@ from __future__ import annotations
 
 from thesis_repro.report import figures
 from thesis_repro.report.catalogue import TABLES
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
-from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.studies.conclusions import FAILS, HOLDS, NOT_EVALUABLE, Source, chapter_five
+from thesis_repro.studies.conclusions import (
+    CORRECTED,
+    FAILS,
+    HOLDS,
+    NOT_EVALUABLE,
+    chapter_five,
+    evaluate,
+    workflow_sources,
+)
 
-CORRECTED = "corrected"
 #: Statistics tables with a comparison of designs against engine speed.
 COMPARISON_TABLES = (3, 4, 5, 7, 8, 9, 11)
 _VERDICT_CSS = {HOLDS: "ok", FAILS: "fail", NOT_EVALUABLE: "missing"}
@@ -28,9 +36,10 @@ def _label(key: str) -> str:
 
 
 class Corrected:
-    """Builds the corrected-physics section."""
+    """Builds the corrected-physics tables and figures from the results of ``context``."""
 
-    def __init__(self, results: ResultSet):
+    def __init__(self, context: ReportContext):
+        results = context.results
         self.results = results
         self.plan = results.plan
         self.speeds = [float(r) for r in results.config["speeds_rpm"]]
@@ -86,31 +95,13 @@ class Corrected:
                       caption="Solid: corrected fidelity (one window for every design). Dotted: the thesis-fidelity "
                               "runs that reproduce the published table.")
 
-    def sources(self) -> list[Source]:
-        """The three sources the conclusions are tested on."""
-        results = self.results
-
-        def as_run(design, rpm):
-            if design in self.plan.titles:
-                return results.published_run(design, rpm)
-            return results.plain(self.plan.fidelity, design, rpm)
-
-        def signal(case, point):
-            return results.series(case, point)[2]
-
-        return [Source("thesis fidelity, as the tables were run", as_run, results.peaks, signal),
-                Source("thesis fidelity, one window for all designs",
-                       lambda d, r: results.plain(self.plan.fidelity, d, r), results.peaks, signal),
-                Source("corrected physics", lambda d, r: results.plain(CORRECTED, d, r), results.peaks, signal)]
-
     def conclusions(self) -> Table:
         """Chapter Five's conclusions, each tested on the three sources."""
-        sources = self.sources()
+        sources = workflow_sources(self.results)
         rows, tally = [], {s.label: {HOLDS: 0, FAILS: 0, NOT_EVALUABLE: 0} for s in sources}
-        for conclusion in chapter_five():
+        for conclusion, verdicts in evaluate(chapter_five(), sources, self.speeds):
             row = [Cell(conclusion.quote, css="text")]
-            for source in sources:
-                verdict = conclusion.test(source, self.speeds)
+            for source, verdict in zip(sources, verdicts, strict=True):
                 tally[source.label][verdict.status] += 1
                 row.append(Cell(verdict.status, verdict.evidence, f"{_VERDICT_CSS[verdict.status]} text"))
             rows.append(row)
@@ -122,11 +113,14 @@ class Corrected:
                             "over the speeds every compared design has; 'lowers' = below the free end's statistic "
                             "at the same speed).", *summary])
 
-    def section(self) -> Section:
-        """The corrected-physics section."""
-        blocks = [text("The same comparisons with the physics done right (docs/fidelity-switches.md): the "
-                       "workflow's corrected-fidelity runs. Every design sees the same window, so a difference "
-                       "between two designs is the designs' own."), self.conclusions()]
-        for table in COMPARISON_TABLES:
-            blocks += [self.table(table), self.figure(table)]
-        return Section("section-corrected", "Corrected physics", blocks)
+
+
+def section(context: ReportContext) -> Section:
+    """The corrected-physics section."""
+    corrected = Corrected(context)
+    blocks = [text("The same comparisons with the physics done right (docs/fidelity-switches.md): the "
+                   "workflow's corrected-fidelity runs. Every design sees the same window, so a difference "
+                   "between two designs is the designs' own."), corrected.conclusions()]
+    for table in COMPARISON_TABLES:
+        blocks += [corrected.table(table), corrected.figure(table)]
+    return Section("section-corrected", "Corrected physics", blocks)

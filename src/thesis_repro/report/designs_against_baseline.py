@@ -14,6 +14,7 @@ import numpy as np
 
 from thesis_repro.errors import ConfigError
 from thesis_repro.report import figures
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
 from thesis_repro.reproduction.comparison import (
     DEFAULT_BASELINE,
@@ -112,8 +113,10 @@ def _fidelity_section(results: ResultSet, designs: list[str], fidelity: str, bas
     return Section(anchor, f"{fidelity.capitalize()} fidelity", blocks)
 
 
-def designs_against_baseline(results: ResultSet, baseline: str = DEFAULT_BASELINE) -> Section:
-    """The section for every design the workflow runs against ``baseline``, in each workflow fidelity."""
+def section(context: ReportContext) -> Section:
+    """The section for every design the workflow runs against the baseline
+    (:data:`~thesis_repro.reproduction.comparison.DEFAULT_BASELINE`), in each workflow fidelity."""
+    results, baseline = context.results, DEFAULT_BASELINE
     config = results.config
     titles = {name: design.get("title", name) for name, design in config["design_table"].items()}
     designs = [d for d in config["designs"] if d != baseline]

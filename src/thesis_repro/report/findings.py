@@ -1,29 +1,26 @@
 """The findings section: each finding of the reproduction audit (docs/reproduction-notes.md) with
 our own evidence — the quirk ablation, the per-table run windows, the flagged cells, the
-elastomer divergence, the window artefacts and the rest, every number computed here or by
-the workflow.
+elastomer divergence, the window artefacts and the rest. Every number is computed by the
+workflow or by :mod:`thesis_repro.studies` (:mod:`~thesis_repro.studies.findings_evidence`,
+:mod:`~thesis_repro.studies.spectrum_features`, :mod:`~thesis_repro.studies.ablation`); the
+kernel's speed is read from the run records of the case files the report reads.
 """
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
-from thesis_repro.errors import TrackingError
 from thesis_repro.report.chapter_two import FREE_END_RPM
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Cell, Section, Table, text
 from thesis_repro.report.numeric_tables import FLAG_NAMES
-from thesis_repro.reproduction.diff.compute import Diff
 from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.model_tables import mass_table
-from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan.plan import KINDS
 from thesis_repro.spectral import band_bins, frequency_resolution_hz
 from thesis_repro.storage.layout import display_path
-from thesis_repro.storage.tracking import Store, default_db_path
 from thesis_repro.studies.ablation import ablated_switches, ablation_speeds, baseline_diff, override_text, read_ablation
 from thesis_repro.studies.findings_evidence import kernel_speed, spread, window_artefacts
-from thesis_repro.studies.settings import ReportSettings
 from thesis_repro.studies.spectrum_features import drift_ratio, largest_peak_near
 
 NOT_COMPUTED = "not computed yet: run <code>snakemake -j2</code>"
@@ -40,10 +37,12 @@ def _error_cells(row: dict | None, kind: str = "as_run") -> list:
 
 
 class Findings:
-    """Builds the findings section."""
+    """Builds the findings' evidence from the results of ``context``."""
 
-    def __init__(self, config: dict, settings: ReportSettings, diff: Diff, results: ResultSet, runs: list[dict]):
-        self.config, self.settings, self.diff, self.results, self.runs = config, settings, diff, results, runs
+    def __init__(self, context: ReportContext):
+        config, settings, diff, results = context.config, context.settings, context.diff, context.results
+        self.config, self.settings, self.diff, self.results = config, settings, diff, results
+        self.run_records = context.run_records
         self.plan = results.plan
         self.summary = diff.summary()
 
@@ -293,63 +292,57 @@ class Findings:
                       header_groups=[("", 1), ("as run", 3), ("as printed", 3)])]
 
     def speed(self) -> list:
-        """Our kernel's median µs per RK4 step (tracking store)."""
-        found = kernel_speed(self.runs, self.plan.fidelity)
+        """Our kernel's median µs per RK4 step (the run records of the case files the report reads)."""
+        found = kernel_speed(self.run_records, self.plan.fidelity)
         if found is None:
-            return [text("No tracked thesis-fidelity runs in the tracking store.")]
-        return [text("Our kernel: median {} µs per RK4 step over {} tracked thesis-fidelity runs (tracking store).",
+            return [text("No run record of a thesis-fidelity run with its kernel time.")]
+        return [text("Our kernel: median {} µs per RK4 step over {} thesis-fidelity runs (their run records).",
                      f"{found[0]:.3f}", found[1])]
 
-    def section(self) -> Section:
-        """The findings of docs/reproduction-notes.md, each with its evidence."""
-        def finding(anchor, title, statement, blocks):
-            return Section(f"finding-{anchor}", title, [text("<strong>Audit finding.</strong> " + statement), *blocks])
 
-        ablation = self.ablation()
-        return Section("section-findings", "Findings of the reproduction audit, with our evidence", [
-            text("Each finding of the reproduction audit (docs/reproduction-notes.md) with the evidence computed "
-                 "by this project. The quirk ablation below turns one listing quirk off at a time.")], [
-            finding("ablation", "The listing quirks, one at a time", "The listings ran with implicit INTEGER "
-                    "moments, static zero-initialised locals, the 90° firing, a displacement damper term, the "
-                    "code's crank-web masses, the flywheel's INTEGER thickness and the roller listing's properties, "
-                    "all in single precision; reproducing the tables needs float32 throughout.", ablation),
-            finding("precision", "Single precision and the drifting clock", "T = T + D1*.5 in single precision "
-                    "advances 2⁻²¹ s per half step for 0.5 s ≤ T < 8 s: the listing's clock runs at 0.953674 × "
-                    "real time, every excitation frequency is 4.6 % low (the 31.73 Hz half order at 4000 RPM).",
-                    self.drift()),
-            finding("masses", "Crank-web masses of the code and of Table 2", "The listings use Mass(5) = 0.0045781 "
-                    "and Mass(9) = 0.00735787, not Table 2's 0.002956 and 0.004578.", self.masses()),
-            finding("mu", "Operator precedence in the elastomer program", "mu = Gpp / 2*pi*100 evaluates left to "
-                    "right.", self.mu()),
-            finding("fft", "The FFT convention of PSPlot", "4096 samples at an assumed 5000 Hz, plain |X_k|, band "
-                    "bins 123…451 (one bin past 550 Hz); individual peaks reproduce to all printed digits.",
-                    self.fft()),
-            finding("windows", "Which run produced which table", "Each table needs its own window (T_skip) and, "
-                    "for some blocks, another damper value; some blocks no run reproduces.", [self.windows_table()]),
-            finding("as-printed", "The listings as printed miss the tables", "Run exactly as printed (the "
-                    "listings' windows), the programs miss the tables by 5–40 %.", self.listing_misses()),
-            finding("typos", "Typing errors and misprinted headings", "Ideal 100 at 4000 RPM max 10th, Flywheel 1 "
-                    "at 3500 RPM max 10th and Roller 4 at 5500 RPM max 19th look like typos; Table 6's "
-                    "tenth-point columns are swapped; Table 9 prints \"Roller Design 7\" twice.",
-                    [self.flagged_table(), *self.reduced_precision()]),
-            finding("elastomer", "The printed elastomer program diverges", "Table 5 cannot come from the printed "
-                    "program: it diverges to Inf/NaN within ~35 steps (the disk–ring beam element is far too stiff "
-                    "for dt = 1 µs), and the listing has further sign and term errors.", self.divergence()),
-            finding("window-artefacts", "Window artefacts in the damper comparisons", "With the same window, "
-                    "bdamp = 1, 10, 100 change the free-end statistics by at most 0.04 %, 0.4 %, 3.3 %: many "
-                    "'damper vs free end' differences of the thesis are window artefacts.",
-                    self.window_artefacts()),
-            finding("rollers", "The roller designs are nearly one result", "Water rollers 7, 8, 9 are physically "
-                    "one result; rollers 1–6 are within 0.3 % of each other.", self.roller_spread()),
-            finding("speed", "Run time", "The original program runs at about 1 µs per RK4 step (gfortran -O2).",
-                    self.speed()),
-        ])
+def section(context: ReportContext) -> Section:
+    """The findings of docs/reproduction-notes.md, each with its evidence."""
+    def finding(anchor, title, statement, blocks):
+        return Section(f"finding-{anchor}", title, [text("<strong>Audit finding.</strong> " + statement), *blocks])
 
+    evidence = Findings(context)
+    ablation = evidence.ablation()
+    return Section("section-findings", "Findings of the reproduction audit, with our evidence", [
+        text("Each finding of the reproduction audit (docs/reproduction-notes.md) with the evidence computed "
+             "by this project. The quirk ablation below turns one listing quirk off at a time.")], [
+        finding("ablation", "The listing quirks, one at a time", "The listings ran with implicit INTEGER "
+                "moments, static zero-initialised locals, the 90° firing, a displacement damper term, the "
+                "code's crank-web masses, the flywheel's INTEGER thickness and the roller listing's properties, "
+                "all in single precision; reproducing the tables needs float32 throughout.", ablation),
+        finding("precision", "Single precision and the drifting clock", "T = T + D1*.5 in single precision "
+                "advances 2⁻²¹ s per half step for 0.5 s ≤ T < 8 s: the listing's clock runs at 0.953674 × "
+                "real time, every excitation frequency is 4.6 % low (the 31.73 Hz half order at 4000 RPM).",
+                evidence.drift()),
+        finding("masses", "Crank-web masses of the code and of Table 2", "The listings use Mass(5) = 0.0045781 "
+                "and Mass(9) = 0.00735787, not Table 2's 0.002956 and 0.004578.", evidence.masses()),
+        finding("mu", "Operator precedence in the elastomer program", "mu = Gpp / 2*pi*100 evaluates left to "
+                "right.", evidence.mu()),
+        finding("fft", "The FFT convention of PSPlot", "4096 samples at an assumed 5000 Hz, plain |X_k|, band "
+                "bins 123…451 (one bin past 550 Hz); individual peaks reproduce to all printed digits.",
+                evidence.fft()),
+        finding("windows", "Which run produced which table", "Each table needs its own window (T_skip) and, "
+                "for some blocks, another damper value; some blocks no run reproduces.", [evidence.windows_table()]),
+        finding("as-printed", "The listings as printed miss the tables", "Run exactly as printed (the "
+                "listings' windows), the programs miss the tables by 5–40 %.", evidence.listing_misses()),
+        finding("typos", "Typing errors and misprinted headings", "Ideal 100 at 4000 RPM max 10th, Flywheel 1 "
+                "at 3500 RPM max 10th and Roller 4 at 5500 RPM max 19th look like typos; Table 6's "
+                "tenth-point columns are swapped; Table 9 prints \"Roller Design 7\" twice.",
+                [evidence.flagged_table(), *evidence.reduced_precision()]),
+        finding("elastomer", "The printed elastomer program diverges", "Table 5 cannot come from the printed "
+                "program: it diverges to Inf/NaN within ~35 steps (the disk–ring beam element is far too stiff "
+                "for dt = 1 µs), and the listing has further sign and term errors.", evidence.divergence()),
+        finding("window-artefacts", "Window artefacts in the damper comparisons", "With the same window, "
+                "bdamp = 1, 10, 100 change the free-end statistics by at most 0.04 %, 0.4 %, 3.3 %: many "
+                "'damper vs free end' differences of the thesis are window artefacts.",
+                evidence.window_artefacts()),
+        finding("rollers", "The roller designs are nearly one result", "Water rollers 7, 8, 9 are physically "
+                "one result; rollers 1–6 are within 0.3 % of each other.", evidence.roller_spread()),
+        finding("speed", "Run time", "The original program runs at about 1 µs per RK4 step (gfortran -O2).",
+                evidence.speed()),
+    ])
 
-def tracked_runs(results_dir: Path) -> list[dict]:
-    """The ``ok`` runs of the tracking store of ``results_dir`` (empty without a store)."""
-
-    try:
-        return Store(default_db_path(results_dir)).runs(status="ok")
-    except TrackingError:
-        return []

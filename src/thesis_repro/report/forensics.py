@@ -13,6 +13,7 @@ import math
 from pathlib import Path
 
 from thesis_repro.report import figures
+from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
 from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.studies.forensics.ranking import read_forensics
@@ -124,3 +125,8 @@ def forensics_section(results_dir: Path | str) -> Section:
                      ["block", "candidates", "cases", "ran", "diverged", "best candidate", "max error", "mean error",
                       "reproduces"], overview_rows)
     return Section("section-forensics", title, [intro, overview], subsections)
+
+
+def section(context: ReportContext) -> Section:
+    """The section of the forensic search's findings (:func:`forensics_section` of the context's results)."""
+    return forensics_section(context.results_dir)

@@ -10,7 +10,7 @@ numbers; nothing here is written from memory. Statistics are the thesis's band s
 Each verdict also carries the ``quantities`` it rests on (named numbers, e.g. the speed of the
 free end's peak or the margin of a champion over the runner-up), so that a study can follow
 them over many model variants (:mod:`thesis_repro.studies.robustness`). The report renders the
-verdicts (:mod:`thesis_repro.report.corrected`).
+verdicts on the workflow's results (:func:`workflow_sources`, :mod:`thesis_repro.report.corrected`).
 """
 
 from __future__ import annotations
@@ -20,10 +20,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from thesis_repro.reproduction.results import Case
+from thesis_repro.reproduction.results import Case, ResultSet
 from thesis_repro.spectral import amplitude_spectrum
 
 HOLDS, FAILS, NOT_EVALUABLE = "holds", "does not hold", "not evaluable"
+#: The fidelity of the physics done right.
+CORRECTED = "corrected"
 
 
 @dataclass(frozen=True)
@@ -227,3 +229,30 @@ def chapter_five() -> list[Conclusion]:
                    lambda s, r: champion(s, r, ("roller_1", "roller_2", "roller_4", "roller_5", "roller_6",
                                                 "roller_7", "roller_8", "roller_9"), "roller_9")),
     ]
+
+
+def workflow_sources(results: ResultSet) -> list[Source]:
+    """The three sources the report tests the conclusions on, from the workflow's ``results``:
+    the thesis fidelity as the tables were run (a design of the run plan by its published run,
+    any other by its plain run), the thesis fidelity with one window for all designs (the plain
+    runs), and the corrected physics (the plain :data:`CORRECTED` runs)."""
+    plan = results.plan
+
+    def as_run(design, rpm):
+        if design in plan.titles:
+            return results.published_run(design, rpm)
+        return results.plain(plan.fidelity, design, rpm)
+
+    def signal(case, point):
+        return results.series(case, point)[2]
+
+    return [Source("thesis fidelity, as the tables were run", as_run, results.peaks, signal),
+            Source("thesis fidelity, one window for all designs",
+                   lambda d, r: results.plain(plan.fidelity, d, r), results.peaks, signal),
+            Source("corrected physics", lambda d, r: results.plain(CORRECTED, d, r), results.peaks, signal)]
+
+
+def evaluate(conclusions: list[Conclusion], sources: list[Source], speeds) -> list[tuple[Conclusion, list[Verdict]]]:
+    """Every conclusion tested on every source over ``speeds`` [rev/min]: ``(conclusion, one
+    verdict per source)`` in the order given."""
+    return [(conclusion, [conclusion.test(source, speeds) for source in sources]) for conclusion in conclusions]

@@ -61,7 +61,10 @@ def spread(results: ResultSet, designs: tuple[str, ...], fidelity: str) -> Chang
     return max(changes, key=lambda c: c.largest)
 
 
-def kernel_speed(runs: list[dict], fidelity: str) -> tuple[float, int] | None:
-    """(median µs per RK4 step, number of runs) of the tracked ``ok`` runs of ``fidelity``."""
-    values = [r["us_per_step"] for r in runs if r["fidelity"] == fidelity and r.get("us_per_step")]
+def kernel_speed(records, fidelity: str) -> tuple[float, int] | None:
+    """(median µs per RK4 step, number of runs) of the ``ok`` runs of ``fidelity`` among the run
+    ``records`` (:mod:`thesis_repro.storage.run_records`: each with its ``status``, ``fidelity``
+    and ``us_per_step``); None without one."""
+    values = [r["us_per_step"] for r in records
+              if r["fidelity"] == fidelity and r["status"] == "ok" and r.get("us_per_step")]
     return (float(stats_lib.median(values)), len(values)) if values else None
