@@ -3,7 +3,8 @@
 The layers, lowest first (docs/architecture.md): errors, model, config, solver, spectral,
 frequency, storage, execution, reproduction, studies, report, provenance, and on top jobs and cli (the
 only modules that may import every layer). A module may import its own layer and the layers
-below; imports inside functions count like any other.
+below; imports inside functions count like any other. The report renders only: no module of
+report/ imports a simulating or analysing module (REPORT_FORBIDDEN).
 """
 
 from __future__ import annotations
@@ -155,3 +156,41 @@ def test_the_package_order_check_catches_an_upward_import():
     package = "thesis_repro.reproduction.diff"
     graph = {**GRAPH, f"{package}.cells": {f"{package}.markdown"}}
     assert lateral_imports(package, graph) == [f"{package}.cells -> {package}.markdown"]
+
+
+#: What the report may not import: it renders results, it never simulates or analyses (the
+#: analyses are in reproduction/ and studies/; docs/architecture.md).
+REPORT_FORBIDDEN = ("thesis_repro.solver", "thesis_repro.frequency", "thesis_repro.execution",
+                    "thesis_repro.model.crankshaft", "thesis_repro.model.excitation")
+REPORT_FORBIDDEN_LIBRARIES = ("scipy", "numba")
+
+
+def libraries_of(path: Path) -> set[str]:
+    """The top-level names of every package ``path`` imports (absolute imports), anywhere in the file."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found.update(a.name.split(".")[0] for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            found.add(node.module.split(".")[0])
+    return found
+
+
+def analysing_imports(graph: dict[str, set[str]], libraries: dict[str, set[str]]) -> list[str]:
+    """``module -> target`` for every import of a report module that simulates or analyses."""
+    report = sorted(name for name in graph if name == "thesis_repro.report" or name.startswith("thesis_repro.report."))
+    return [f"{name} -> {target}" for name in report
+            for target in sorted(graph[name]) + sorted(libraries.get(name, ()))
+            if any(target == f or target.startswith(f + ".") for f in (*REPORT_FORBIDDEN, *REPORT_FORBIDDEN_LIBRARIES))]
+
+
+def test_the_report_renders_only():
+    libraries = {name: libraries_of(path) for name, path in MODULES.items()}
+    assert analysing_imports(GRAPH, libraries) == []
+    # negative controls: a report module importing the solver, or scipy, is reported
+    graph = {**GRAPH, "thesis_repro.report.findings": {*GRAPH["thesis_repro.report.findings"],
+                                                      "thesis_repro.solver.simulate"}}
+    assert analysing_imports(graph, libraries) == ["thesis_repro.report.findings -> thesis_repro.solver.simulate"]
+    assert analysing_imports(GRAPH, {**libraries, "thesis_repro.report.beyond": {"scipy"}}) == [
+        "thesis_repro.report.beyond -> scipy"]
+    assert "scipy" in libraries["thesis_repro.studies.spectrum_features"]  # the library check sees imports
