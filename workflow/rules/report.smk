@@ -152,7 +152,7 @@ rule beyond_tuning:
 rule report:
     input:
         ALL_TABLES,
-        ALL_RUNS,  # the spectra and the provenance of every case file
+        ALL_RUNS,  # every case file and its run record: the spectra, the status, the kernel speed of the findings
         [path for switch in ABLATION_SWITCHES for path in ablation_tables(switch)],
         DIFF_OUTPUTS[0],
         ABLATION_OUTPUTS,
