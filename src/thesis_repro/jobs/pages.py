@@ -12,6 +12,7 @@ from thesis_repro.report.build import build_report
 from thesis_repro.report.robustness_page import build_robustness_page
 from thesis_repro.report.study_page import build_study_page
 from thesis_repro.storage.layout import DIFF_JSON, results_root
+from thesis_repro.studies.design_map import write_grid_study
 
 logger = logging.getLogger(__name__)
 
@@ -35,7 +36,8 @@ def study_page_job(snakemake_config: dict, page: str, table: str, best: str, log
     def work():
         config = load_workflow_config(snakemake_config)
         results = results_root(table, Path("study") / Path(table).name)
-        build_study_page(config, results, Path(page), table, best)
+        study = write_grid_study(config, results, table, best)
+        build_study_page(config, study, results, Path(page))
         logger.info("%s", f"wrote {page}, {table} and {best}")
 
     guarded_job(log_path, work)

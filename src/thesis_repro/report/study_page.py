@@ -2,7 +2,8 @@
 design of every speed range, beside the report (``{report directory}/{grid name}.html``).
 
 Every number comes from :func:`thesis_repro.studies.design_map.grid_study` (the workflow's plain
-RK4 runs, compared with the baseline like ``thesis-repro compare``); nothing is simulated here. A
+RK4 runs, compared with the baseline like ``thesis-repro compare``; the study page's job computes
+and writes it, :func:`~thesis_repro.studies.design_map.write_grid_study`); nothing is computed here. A
 map shows, per grid design, the change of the mean of a statistic over a speed range against the
 baseline's mean over the same speeds (``mean(design) / mean(baseline) − 1``, in percent; blue is
 lower, i.e. better). The first grid parameter runs down the map, the others across it.
@@ -16,36 +17,25 @@ from pathlib import Path
 
 from markupsafe import Markup
 
-from thesis_repro.config.design_grid import DesignGrid, design_grid
-from thesis_repro.errors import ConfigError
+from thesis_repro.config.design_grid import DesignGrid
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.report import figures
 from thesis_repro.report.build import render, report_file
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
 from thesis_repro.report.footer import collect
 from thesis_repro.reproduction.comparison import STATISTICS, change_text
-from thesis_repro.reproduction.results import ResultSet
-from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import THESIS_POINTS
 from thesis_repro.storage.atomic import write_text_atomic
 from thesis_repro.storage.layout import rpm_label, run_file
-from thesis_repro.studies.design_map import GridStudy, grid_study
+from thesis_repro.studies.design_map import GridStudy, required_grid
 
 _STATISTIC_NAMES = {"sum": "band sum", "max": "band max"}
-
-
-def _required_grid(config: dict) -> DesignGrid:
-    """The configuration's design grid; ConfigError naming ``design_grid`` when it has none."""
-    grid = design_grid(config)
-    if grid is None:
-        raise ConfigError("design_grid: the configuration has no design grid, so no study page")
-    return grid
 
 
 def study_page_file(config: dict) -> Path:
     """Where the study page of a configuration's grid goes: ``{grid name}.html`` beside the
     report (:func:`~thesis_repro.report.build.report_file`)."""
-    return report_file(config).with_name(f"{_required_grid(config).name}.html")
+    return report_file(config).with_name(f"{required_grid(config).name}.html")
 
 
 def _units(config: dict, grid: DesignGrid) -> dict[str, str]:
@@ -150,20 +140,12 @@ def study_sections(config: dict, study: GridStudy, report_link: str) -> list[Sec
             *(_fidelity_section(study, fidelity, units, titles) for fidelity in study.fidelities)]
 
 
-def build_study_page(config: dict, results_dir: Path | str, output: Path | str,
-                     table_output: Path | str | None = None, best_output: Path | str | None = None) -> Path:
-    """Write the study page of ``config``'s design grid from the results in ``results_dir`` to
-    ``output`` (atomically), and the study's table (CSV) and best designs (JSON) to
-    ``table_output`` / ``best_output`` when given. ConfigError if the configuration has no grid
-    or the results have no computed tables."""
-    grid = _required_grid(config)
+def build_study_page(config: dict, study: GridStudy, results_dir: Path | str, output: Path | str) -> Path:
+    """Write the study page of ``study`` (``config``'s design grid, computed by
+    :func:`~thesis_repro.studies.design_map.write_grid_study` from the results in
+    ``results_dir``) to ``output`` (atomically)."""
+    grid = study.grid
     results_dir, output = Path(results_dir), Path(output)
-    results = ResultSet(config, results_dir, build_plan(config))
-    study = grid_study(results, grid)
-    if table_output is not None:
-        write_text_atomic(study.to_csv(), table_output)
-    if best_output is not None:
-        write_text_atomic(study.to_json(), best_output)
     report = report_file(config)
     link = Path(os.path.relpath(report.resolve(), output.resolve().parent)).as_posix()
     files = [run_file(f, d, rpm) for f in study.fidelities for d in [grid.baseline, *grid.designs]
@@ -175,4 +157,3 @@ def build_study_page(config: dict, results_dir: Path | str, output: Path | str,
                        "pound-force, second.", grid.name, grid.baseline).html)
     return write_text_atomic(render(study_sections(config, study, link), provenance, title, lead, catalogue=False),
                              output)
-

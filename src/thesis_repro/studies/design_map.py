@@ -10,8 +10,9 @@ of a range is the one with the lowest change among those compared at every speed
 (a design that diverged at one of them cannot win it). Nothing is simulated here.
 
 :func:`grid_study` computes it; :meth:`GridStudy.to_csv` is the study's table and
-:meth:`GridStudy.to_json` its best designs (the workflow writes both, ``{results}/study/{name}.csv``
-and ``.json``), and :mod:`thesis_repro.report.study_page` draws the maps.
+:meth:`GridStudy.to_json` its best designs (:func:`write_grid_study` writes both for the workflow,
+``{results}/study/{name}.csv`` and ``.json``), and :mod:`thesis_repro.report.study_page` draws the
+maps.
 """
 
 from __future__ import annotations
@@ -20,13 +21,17 @@ import csv
 import io
 import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from thesis_repro.config.design_grid import DesignGrid
+from thesis_repro.config.design_grid import DesignGrid, design_grid
+from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.comparison import STATISTICS, change_text, compare_runs, csv_number
 from thesis_repro.reproduction.results import ResultSet
+from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.spectral import THESIS_POINTS
+from thesis_repro.storage.atomic import write_text_atomic
 
 
 @dataclass(frozen=True)
@@ -157,3 +162,23 @@ def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
                     maps.append(RangeMap(fidelity, point, statistic, speed_range, tuple(cells)))
     return GridStudy(grid, tuple(config["fidelities"]), tuple(maps), reasons)
 
+
+def required_grid(config: dict) -> DesignGrid:
+    """The configuration's design grid; ConfigError naming ``design_grid`` when it has none."""
+    grid = design_grid(config)
+    if grid is None:
+        raise ConfigError("design_grid: the configuration has no design grid, so no study page")
+    return grid
+
+
+def write_grid_study(config: dict, results_dir: Path | str, table_output: Path | str,
+                     best_output: Path | str) -> GridStudy:
+    """The study of ``config``'s design grid (:func:`grid_study`) from the results in
+    ``results_dir``, its table written to ``table_output`` (CSV) and its best designs to
+    ``best_output`` (JSON), atomically. ConfigError (nothing written) if the configuration has
+    no grid."""
+    grid = required_grid(config)
+    study = grid_study(ResultSet(config, Path(results_dir), build_plan(config)), grid)
+    write_text_atomic(study.to_csv(), table_output)
+    write_text_atomic(study.to_json(), best_output)
+    return study
