@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import os
+import statistics
 import subprocess
 import sys
 
@@ -47,6 +48,22 @@ def test_the_report_has_the_designs_against_the_baseline(user):
             assert title in table, (fidelity, title)
         assert " % lower" in table or " % higher" in table
     assert "published runs skipped" in done.stderr                 # the shipped designs it does not run
+
+
+def test_the_workflow_report_reads_the_kernel_speed_from_the_run_records(user):
+    """Rule report runs before the tracking store receives the invocation's runs (onsuccess): its
+    speed finding reads the run records, inputs of the rule, so the workflow's own page has it."""
+    directory, _, _ = user
+    page = (directory / "reports" / "mine.html").read_text()
+    results = directory / "results"
+    records = [json.loads(p.read_text()) for p in sorted(results.rglob("*.json"))
+               if "runs" in p.relative_to(results).parts and "forensics" not in p.relative_to(results).parts]
+    speeds = [r["us_per_step"] for r in records if r["fidelity"] == "thesis" and r["status"] == "ok"]
+    assert len(speeds) >= 3
+    median = statistics.median(speeds)
+    assert (f"median {median:.3f} µs per RK4 step over {len(speeds)} thesis-fidelity runs (their run records)"
+            in page)
+    assert "No run record of a thesis-fidelity run" not in page
 
 
 def test_compare_answers_the_question_in_one_command(user):
