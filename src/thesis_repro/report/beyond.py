@@ -16,7 +16,7 @@ from thesis_repro.report import figures
 from thesis_repro.report.context import ReportContext
 from thesis_repro.report.document import Cell, Figure, Section, Table, Text, text
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS
-from thesis_repro.studies.beyond_thesis import AGREEMENT
+from thesis_repro.studies.beyond_thesis import AGREEMENT, resonance_evidence
 
 #: Engine orders drawn as lines in the order-tracking figure.
 TRACKED_ORDERS = (0.5, 1.0, 2.0, 3.0, 4.0)
@@ -111,13 +111,9 @@ class Beyond:
                        [figure, critical, self._resonance_text(data), *_skipped(data)])
 
     def _resonance_text(self, data: xr.Dataset):
-        resonance = self.reference["resonance"]
-        rpm, hz = float(resonance["rpm"]), float(resonance["frequency_hz"])
-        order = hz / (rpm / 60.0)
-        nearest_order = round(order * 2) / 2
-        design = "free_end" if "free_end" in data["design"].values else str(data["design"].values[0])
-        frequencies = data["frequency_hz"].sel(design=design).interp(rpm=rpm).values
-        nearest = float(frequencies[np.nanargmin(np.abs(frequencies - hz))])
+        found = resonance_evidence(data, self.reference["resonance"])
+        rpm, hz, order, nearest_order = found.rpm, found.frequency_hz, found.order, found.nearest_order
+        design, nearest = found.design, found.nearest_hz
         return text("The thesis's resonance, {} Hz at {} RPM, lies on engine order {} ({} × {} RPM / 60 = {} Hz; "
                     "with the listing's clock at 0.953674 × real time the order-{} excitation is at {} Hz). The "
                     "{}'s natural frequency nearest to it at {} RPM is {} Hz ({} % away): the thesis's peak is a "

@@ -19,6 +19,7 @@ the dataset's ``skipped`` attribute (:func:`rigid_body_skip`) and goes on with t
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -40,6 +41,35 @@ BASELINE_DESIGN = "free_end"
 #: Agreement required between RK4 and the steady state (1e-3 relative): the report's check of
 #: agreement.nc and the robustness study's refusal (thesis_repro.studies.robustness.outcomes).
 AGREEMENT = 1e-3
+
+
+@dataclass(frozen=True)
+class ResonanceEvidence:
+    """The thesis's resonance (``frequency_hz`` [Hz] at ``rpm`` [rev/min]) against a Campbell
+    diagram: its engine order ``order`` (frequency over the speed in rev/s), the nearest half
+    order ``nearest_order``, and the natural frequency ``nearest_hz`` [Hz] of ``design`` nearest
+    to it at that speed."""
+
+    frequency_hz: float
+    rpm: float
+    order: float
+    nearest_order: float
+    design: str
+    nearest_hz: float
+
+
+def resonance_evidence(campbell_data: xr.Dataset, resonance: dict) -> ResonanceEvidence:
+    """Where the thesis's ``resonance`` (``{"rpm", "frequency_hz"}``, config/report.yaml) lies in
+    ``campbell_data`` (:func:`campbell_dataset`): the free end's natural frequencies, or the first
+    design's without it, interpolated at its speed."""
+    data = campbell_data
+    rpm, hz = float(resonance["rpm"]), float(resonance["frequency_hz"])
+    order = hz / (rpm / 60.0)
+    nearest_order = round(order * 2) / 2
+    design = "free_end" if "free_end" in data["design"].values else str(data["design"].values[0])
+    frequencies = data["frequency_hz"].sel(design=design).interp(rpm=rpm).values
+    nearest = float(frequencies[np.nanargmin(np.abs(frequencies - hz))])
+    return ResonanceEvidence(hz, rpm, order, nearest_order, design, nearest)
 
 
 def _designs(config: dict, designs) -> list[str]:
