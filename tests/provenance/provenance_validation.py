@@ -93,6 +93,14 @@ def issues(crate: Path, profile: str, severity: str, cache: Path) -> list[str]:
     return lines if lines or result.passed() else ["validation did not pass but reported no issue"]
 
 
+#: The one level the tests validate at: the validator drops only the checks *below* the requested
+#: severity (``requirements/shacl/checks.py``: ``check.severity < settings.requirement_severity``,
+#: with OPTIONAL < RECOMMENDED < REQUIRED and ``requirement_severity_only`` off), so a RECOMMENDED
+#: run reports every REQUIRED issue too; a separate REQUIRED run would check nothing more
+#: (tests/provenance/test_run_crate.py's broken reference shows it at both levels).
+EVERY_LEVEL = "RECOMMENDED"
+
+
 def metadata_of(crate: Path) -> dict:
     """The crate's ro-crate-metadata.json."""
     return json.loads((crate / "ro-crate-metadata.json").read_text())

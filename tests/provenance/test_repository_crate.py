@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import shutil
 
-from provenance_validation import declared_profiles, issues, metadata_of
+from provenance_validation import EVERY_LEVEL, declared_profiles, issues, metadata_of
 
 from thesis_repro.cli.main import main
 from thesis_repro.provenance import project
@@ -53,6 +53,5 @@ def test_it_describes_the_workflow_its_parameters_license_authors_and_the_thesis
 def test_roc_validator_accepts_it_with_zero_issues(validator_cache):
     profiles = declared_profiles(metadata_of(project.REPOSITORY_ROOT))
     assert profiles == ["ro-crate-1.1", "workflow-ro-crate-1.0"]
-    for profile in profiles:
-        for severity in ("REQUIRED", "RECOMMENDED"):
-            assert issues(project.REPOSITORY_ROOT, profile, severity, validator_cache) == [], (profile, severity)
+    for profile in profiles:  # at RECOMMENDED: the REQUIRED checks with them (provenance_validation.EVERY_LEVEL)
+        assert issues(project.REPOSITORY_ROOT, profile, EVERY_LEVEL, validator_cache) == [], profile

@@ -2,7 +2,8 @@
 roc-validator's verdict on it, offline (provenance_validation).
 
 Every profile the crate declares that the validator implements is checked at REQUIRED and
-RECOMMENDED level. One RECOMMENDED check cannot pass for any workflow without a public web
+RECOMMENDED level (one validation at RECOMMENDED, which runs the REQUIRED checks too:
+provenance_validation.EVERY_LEVEL). One RECOMMENDED check cannot pass for any workflow without a public web
 address: Process Run Crate 0.5 asks that every SoftwareApplication, SoftwareSourceCode and
 ComputationalWorkflow have an absolute http(s) URI as its id (``process-run-crate-0.5_5.1``),
 and the main workflow is the crate's own Snakefile (a relative id, as Workflow RO-Crate
@@ -20,7 +21,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from provenance_validation import declared_profiles, issues, metadata_of
+from provenance_validation import EVERY_LEVEL, declared_profiles, issues, metadata_of
 
 from helpers import workflow
 from thesis_repro.errors import ProvenanceError
@@ -29,37 +30,37 @@ from thesis_repro.provenance.run_crate import CONFIGURATION_FILE, build_run_crat
 
 #: The check that no crate of a workflow without a web address passes (module docstring).
 NO_WEB_ADDRESS = "process-run-crate-0.5_5.1"
-SEVERITIES = ("REQUIRED", "RECOMMENDED")
 
 
 def entities(metadata: dict) -> dict[str, dict]:
     return {entity["@id"]: entity for entity in metadata["@graph"]}
 
 
-def assert_valid(crate, cache) -> list[str]:
-    """Zero issues at both levels for every declared profile (but NO_WEB_ADDRESS); the profiles checked."""
+def assert_valid(crate, cache) -> dict[str, list[str]]:
+    """Zero issues at both levels (REQUIRED and RECOMMENDED: one validation at
+    :data:`provenance_validation.EVERY_LEVEL`) for every declared profile (but NO_WEB_ADDRESS);
+    each profile checked, with every issue its validation reported (the tolerated ones)."""
     metadata = metadata_of(crate) if crate.is_dir() else json.loads(
         zipfile.ZipFile(crate).read(project.METADATA_FILE))
-    profiles = declared_profiles(metadata)
-    for profile in profiles:
-        for severity in SEVERITIES:
-            found = [line for line in issues(crate, profile, severity, cache) if NO_WEB_ADDRESS not in line]
-            assert not found, f"{profile} at {severity}:\n" + "\n".join(found)
-    return profiles
+    reported = {}
+    for profile in declared_profiles(metadata):
+        reported[profile] = issues(crate, profile, EVERY_LEVEL, cache)
+        found = [line for line in reported[profile] if NO_WEB_ADDRESS not in line]
+        assert not found, f"{profile} at {EVERY_LEVEL} (and REQUIRED):\n" + "\n".join(found)
+    return reported
 
 
 def test_the_crate_declares_and_passes_every_run_crate_profile(small_run, validator_cache):
     summary = build_run_crate(small_run / "results")
     assert summary.path == (small_run / "results").resolve()
-    profiles = assert_valid(small_run / "results", validator_cache)
-    assert profiles == ["process-run-crate-0.5", "provenance-run-crate-0.5", "ro-crate-1.1", "workflow-ro-crate-1.0",
-                        "workflow-run-crate-0.5"]
+    reported = assert_valid(small_run / "results", validator_cache)
+    assert list(reported) == ["process-run-crate-0.5", "provenance-run-crate-0.5", "ro-crate-1.1",
+                              "workflow-ro-crate-1.0", "workflow-run-crate-0.5"]
     # the one tolerated check reports exactly the tools: the rules, and the main workflow as a
     # SoftwareSourceCode and as a ComputationalWorkflow
     graph = entities(metadata_of(small_run / "results"))
     tools = [e for e in graph.values() if e.get("@type") == "SoftwareApplication" and e["@id"].startswith("#")]
-    reported = [line for line in issues(small_run / "results", "process-run-crate-0.5", "RECOMMENDED",
-                                        validator_cache)]
+    reported = reported["process-run-crate-0.5"]  # its RECOMMENDED validation, as assert_valid ran it
     assert len(reported) == len(tools) + 2 and all(NO_WEB_ADDRESS in line for line in reported)
 
 
@@ -147,6 +148,9 @@ def test_a_broken_reference_is_reported(small_run, validator_cache):
     build_run_crate(small_run / "results")
     (small_run / "results" / "runs" / "thesis" / "ideal_10" / "5000.json").unlink()
     found = issues(small_run / "results", "ro-crate-1.1", "REQUIRED", validator_cache)
+    assert any("runs/thesis/ideal_10/5000.json" in line for line in found), found
+    # the REQUIRED issue is among the RECOMMENDED validation's too: assert_valid's one level sees it
+    found = issues(small_run / "results", "ro-crate-1.1", EVERY_LEVEL, validator_cache)
     assert any("runs/thesis/ideal_10/5000.json" in line for line in found), found
 
 
