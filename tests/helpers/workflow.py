@@ -2,8 +2,10 @@
 
 Every workflow runs in its own temporary ``--directory`` (never the repository root). The
 small configuration is one design, two fidelities and three speeds with a shortened run
-(60 revolutions, 512 samples, thesis t_skip 0.3 s): six simulation jobs (one per fidelity and
-speed, :mod:`thesis_repro.scheduling`), each taking a few seconds, two at a time under ``-j2``.
+(40 revolutions: 0.4-0.48 s; 512 samples, 0.1 s; thesis t_skip 0.2 s, so that its window ends at
+0.3 s): two simulation jobs, one lane batch of the three speeds per fidelity
+(:mod:`thesis_repro.scheduling`), side by side under ``-j2``. Its tests check plumbing (files,
+records, bytes, interruptions), not physics: the run is as short as the windows allow.
 """
 
 from __future__ import annotations
@@ -30,9 +32,11 @@ TARGETS = tuple(f"results/runs/{fidelity}/{DESIGN}/{rpm}.nc" for fidelity in FID
 #: The run records beside the case files (the rules declare both).
 RECORDS = tuple(target.replace(".nc", ".json") for target in TARGETS)
 
-#: The small configuration's run: revolutions and window length (samples) of both fidelities.
-SMALL_REVOLUTIONS = 60
+#: The small configuration's run: revolutions and window length (samples) of both fidelities,
+#: and the thesis fidelity's t_skip [s] (its window: the 512 samples after it).
+SMALL_REVOLUTIONS = 40
 SMALL_SAMPLES = 512
+SMALL_THESIS_T_SKIP = 0.2
 
 #: Give up on a workflow that has not finished after this long (a hang, not a timing check).
 TIMEOUT_S = 900
@@ -45,7 +49,7 @@ def small_config(directory: Path, solver_changes: dict | None = None, **changes)
     for entry in fidelities.values():
         entry["solver"].update(revolutions=SMALL_REVOLUTIONS, n_samples=SMALL_SAMPLES)
         entry["solver"].update(solver_changes or {})
-    fidelities["thesis"]["solver"]["t_skip"] = 0.3
+    fidelities["thesis"]["solver"]["t_skip"] = SMALL_THESIS_T_SKIP
     (directory / "fidelities.yaml").write_text(yaml.safe_dump(fidelities))
     config = yaml.safe_load((REPO_ROOT / "config" / "config.yaml").read_text())
     config.update({"fidelities_file": str(directory / "fidelities.yaml"),
