@@ -14,7 +14,6 @@ from pathlib import Path
 import pytest
 
 import helpers.report as report_support
-from helpers.processes import side_by_side
 
 COMMAND = (sys.executable, "-m", "thesis_repro")
 SUBCOMMANDS = ("simulate", "designs", "stats", "diff", "compare", "runs", "report")
@@ -72,25 +71,25 @@ def test_every_command_with_results(small):
     """From the folder holding results/ (relative paths, as after `snakemake -j2` in a checkout)."""
     cwd = small.root
     config = ("--config", str(small.config_file))
-    (designs, runs, compared_runs, invocations, integrations, diff, stats, compare, report) = side_by_side(
-        thesis_repro, [("designs", *config), ("runs", *config), ("runs", "compare", "1", "2", *config),
-                       ("runs", "invocations", *config), ("runs", "integrations", *config), ("diff", *config),
-                       ("stats", "results/runs/thesis/free_end/4000.nc"),
-                       ("compare", "ideal_100", "elastomer_1", "--point", "19", *config),
-                       ("report", *config, "-o", "again.html")], cwd=cwd)  # they only read results/
-    assert_clean(designs, 0)
+    assert_clean(thesis_repro("designs", *config, cwd=cwd), 0)
+    runs = thesis_repro("runs", *config, cwd=cwd)
     assert_clean(runs, 0)
     assert "free_end" in runs.stdout
-    assert_clean(compared_runs, 0)
-    assert_clean(invocations, 0)
+    assert_clean(thesis_repro("runs", "compare", "1", "2", *config, cwd=cwd), 0)
+    assert_clean(thesis_repro("runs", "invocations", *config, cwd=cwd), 0)
+    integrations = thesis_repro("runs", "integrations", *config, cwd=cwd)
     assert_clean(integrations, 0)
     assert "every trajectory integrated once" in integrations.stdout
+    diff = thesis_repro("diff", *config, cwd=cwd)
     assert diff.returncode in (0, 4) and "Traceback" not in diff.stderr  # 4: cells the small set does not compute
     assert "Computed vs published tables" in diff.stdout
+    stats = thesis_repro("stats", "results/runs/thesis/free_end/4000.nc", cwd=cwd)
     assert_clean(stats, 0)
     assert "sum 10th" in stats.stdout
+    compare = thesis_repro("compare", "ideal_100", "elastomer_1", "--point", "19", *config, cwd=cwd)
     assert_clean(compare, 0)
     assert "than free_end (" in compare.stdout and "point 19 sum: better at" in compare.stdout
+    report = thesis_repro("report", *config, "-o", "again.html", cwd=cwd)
     assert_clean(report, 0)
     assert (cwd / "again.html").read_text().startswith("<!DOCTYPE html>")
 
@@ -117,7 +116,8 @@ def test_every_command_piped_into_a_reader_that_went_away_ends_quietly(small):
                 ("simulate", "free_end", "--rpm", "6000", "--set", "n_samples=64", "-o", "piped.nc"),
                 ("report", *config, "-o", "piped.html")]
     prints_nothing = {("simulate", "free_end")}  # -o FILE: its progress line goes to stderr
-    for args, done in zip(commands, side_by_side(piped_into_closed_reader, commands, cwd=cwd), strict=True):
+    for args in commands:
+        done = piped_into_closed_reader(*args, cwd=cwd)
         assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr, (args, done.stderr)
         # argparse drops a help text it cannot write and exits 0
         expected = 0 if "--help" in args or tuple(args[:2]) in prints_nothing else 141

@@ -15,7 +15,6 @@ import pytest
 import xarray as xr
 
 import helpers.workflow as wf
-from helpers.processes import side_by_side
 
 pytestmark = pytest.mark.slow
 
@@ -68,10 +67,7 @@ def test_the_workflow_report_reads_the_kernel_speed_from_the_run_records(user):
 
 
 def test_compare_answers_the_question_in_one_command(user):
-    done, as_json, sweep = side_by_side(thesis_repro, [  # three readers of the results, started together
-        (user, "compare", *USER_DESIGNS, "--baseline", "free_end"),
-        (user, "compare", *USER_DESIGNS, "--point", "19", "--fidelity", "thesis", "--format", "json"),
-        (user, "compare", *USER_DESIGNS, "--source", "sweep", "--point", "19")])
+    done = thesis_repro(user, "compare", *USER_DESIGNS, "--baseline", "free_end")
     assert done.returncode == 0, done.stderr
     out = done.stdout
     assert "change = design / free_end − 1 (lower is better)" in out
@@ -79,10 +75,12 @@ def test_compare_answers_the_question_in_one_command(user):
         assert f"{design}: " in out
     assert out.count("point 19 sum: better at") == len(USER_DESIGNS)
     assert "than free_end (better)" in out or "than free_end (worse)" in out
+    as_json = thesis_repro(user, "compare", *USER_DESIGNS, "--point", "19", "--fidelity", "thesis", "--format", "json")
     document = json.loads(as_json.stdout)
     rows = [r for r in document["rows"] if r["statistic"] == "sum"]
     assert len(rows) == len(USER_DESIGNS) * len(wf.USER_SPEEDS)    # one row per speed: no double counting
     assert all(r["status"] == "ok" and r["verdict"].endswith(("(better)", "(worse)")) for r in rows)
+    sweep = thesis_repro(user, "compare", *USER_DESIGNS, "--source", "sweep", "--point", "19")
     assert sweep.returncode == 0 and "dense frequency-domain sweep" in sweep.stdout
 
 
