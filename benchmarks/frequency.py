@@ -65,7 +65,7 @@ def main() -> None:
     args = parser.parse_args()
     config = load_config()
     settings = load_report_settings(config)
-    designs = args.designs or list(config["designs"])
+    designs = args.designs or list(config.designs)
     tuned = settings.tuning_designs if args.tuning_designs is None else args.tuning_designs
 
     steady_state(case_config(config, "free_end", 3000.0, "corrected"))  # force series, numba, caches

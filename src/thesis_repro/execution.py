@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import DivergenceError, WindowIncompleteError
 from thesis_repro.solver.batch import COMPILE_SECONDS
 from thesis_repro.solver.inputs import trajectory_key
@@ -21,7 +22,7 @@ from thesis_repro.storage.tracking import check_analysis_settings, track
 logger = logging.getLogger(__name__)
 
 
-def prepare_cases(config: dict, design: str, fidelity: str, speeds, overrides=None,
+def prepare_cases(config: Config, design: str, fidelity: str, speeds, overrides=None,
                   allow_incomplete: bool = False) -> list[dict]:
     """Effective, validated case configurations for ``speeds`` [rev/min] (all before any simulation).
 

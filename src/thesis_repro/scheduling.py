@@ -35,6 +35,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from thesis_repro.config.case import config_hash
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
 from thesis_repro.reproduction.run_plan.plan import RunPlan
@@ -104,14 +105,14 @@ class CaseBatch(NamedTuple):
     work: int
 
 
-def workflow_cases(config: dict, settings: ReportSettings) -> WorkflowCases:
+def workflow_cases(config: Config, settings: ReportSettings) -> WorkflowCases:
     """Every case the workflow simulates for ``config`` (:func:`thesis_repro.config.loader.load_workflow_config`)
     and the report ``settings`` (:func:`thesis_repro.studies.settings.load_report_settings`), each
     validated (output window, analysis settings) before anything runs."""
     cases: dict[str, dict] = {}
-    for fidelity in config["fidelities"]:
-        for design in config["designs"]:
-            for case in prepare_cases(config, design, fidelity, config["speeds_rpm"]):
+    for fidelity in config.fidelities:
+        for design in config.designs:
+            for case in prepare_cases(config, design, fidelity, config.speeds_rpm):
                 cases[run_file(fidelity, design, case["rpm"])] = case
     run_plan = build_plan(config)
     cases.update(run_plan.variants)
@@ -124,9 +125,9 @@ def workflow_cases(config: dict, settings: ReportSettings) -> WorkflowCases:
     return WorkflowCases(run_plan, ablation_plans, cases)
 
 
-def max_cases_per_job(config: dict) -> int:
+def max_cases_per_job(config: Config) -> int:
     """The configuration's ``max_cases_per_job`` (default :data:`DEFAULT_MAX_CASES_PER_JOB`)."""
-    return int(config.get("max_cases_per_job", DEFAULT_MAX_CASES_PER_JOB))
+    return int(config.max_cases_per_job or DEFAULT_MAX_CASES_PER_JOB)
 
 
 def case_steps(case: dict) -> int:

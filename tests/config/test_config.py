@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from thesis_repro.config.case import apply_overrides, case_config, check_design, config_hash
+from thesis_repro.config.case import apply_overrides, case_config, config_hash
 from thesis_repro.config.loader import DEFAULT_CONFIG, load_config, load_workflow_config, merge_config, read_yaml
 from thesis_repro.errors import ConfigError
 
@@ -28,10 +28,10 @@ def rejected(config_dir, *fragments):
 
 
 def test_repository_config_is_valid(project_config):
-    assert project_config["designs"][:4] == ["free_end", "ideal_1", "ideal_10", "ideal_100"]
-    assert set(project_config["designs"]) == set(project_config["design_table"])  # every thesis design runs
-    assert len(project_config["designs"]) == 17
-    assert set(project_config["fidelities"]) == {"thesis", "corrected"}
+    assert project_config.designs[:4] == ("free_end", "ideal_1", "ideal_10", "ideal_100")
+    assert set(project_config.designs) == set(project_config.design_table)  # every thesis design runs
+    assert len(project_config.designs) == 17
+    assert set(project_config.fidelities) == {"thesis", "corrected"}
 
 
 def test_missing_config_file(tmp_path):
@@ -139,13 +139,13 @@ def test_bad_case(project_config, design, rpm, fidelity, fragment):
 
 def test_an_undefined_design_is_one_error_wherever_it_is_named(project_config):
     """The case builder and the frequency-domain analyses refuse an undefined design with the
-    same message (:func:`check_design`), naming the field and the allowed designs."""
+    same message (:meth:`Config.design`), naming the field and the allowed designs."""
     from thesis_repro.frequency.campbell import campbell
     from thesis_repro.frequency.steady_state import sweep
     from thesis_repro.frequency.tuning import tune
 
-    expected = f"design: 'ideal_7' is not defined; allowed: {', '.join(sorted(project_config['design_table']))}"
-    calls = [lambda: check_design(project_config, "ideal_7"),
+    expected = f"design: 'ideal_7' is not defined; allowed: {', '.join(sorted(project_config.design_table))}"
+    calls = [lambda: project_config.design("ideal_7"),
              lambda: case_config(project_config, "ideal_7", 3000, "corrected"),
              lambda: campbell(project_config, "ideal_7", [3000.0, 4000.0]),
              lambda: sweep(project_config, "ideal_7", [3000.0]),
@@ -154,7 +154,7 @@ def test_an_undefined_design_is_one_error_wherever_it_is_named(project_config):
         with pytest.raises(ConfigError) as info:
             call()
         assert str(info.value) == expected
-    check_design(project_config, "ideal_10")  # negative control: a defined design passes
+    assert project_config.design("ideal_10")["type"] == "theoretical_damper"  # negative control: a defined design
 
 
 def test_command_line_config_values_are_typed_as_the_schema_says():
@@ -163,8 +163,8 @@ def test_command_line_config_values_are_typed_as_the_schema_says():
 
     command_line = {"speeds_rpm": ["4000", "4500.5"], "max_cases_per_job": "2"}
     config = load_workflow_config(command_line, command_line=command_line)
-    assert config["speeds_rpm"] == [4000, 4500.5] and config["max_cases_per_job"] == 2
-    assert config["designs"][0] == "free_end"  # text stays text
+    assert config.speeds_rpm == (4000, 4500.5) and config.max_cases_per_job == 2
+    assert config.designs[0] == "free_end"  # text stays text
 
 
 @pytest.mark.parametrize("value, fragment", [
@@ -198,8 +198,8 @@ def test_a_users_partial_config_and_designs_file_extend_the_defaults(tmp_path):
     cli = load_config(tmp_path / "mine.yaml")                     # thesis-repro --config mine.yaml
     snakemake = load_workflow_config(merge_config(read_yaml(DEFAULT_CONFIG), user))  # snakemake --configfile
     assert cli == snakemake                                        # one loader: the same configuration
-    table = cli["design_table"]
+    table = cli.design_table
     assert table["annulus"]["Lf"] == 1.5 and table["ideal_10"]["bdamp"] == 12.0  # added, overridden
     assert {"free_end", "ideal_100", "roller_9"} <= set(table)     # the shipped designs stay
-    assert cli["fidelities"] == ["thesis", "corrected"] and cli["model"]["shaft"]["n_points"] == 19
-    assert cli["sources"]["designs"][-1] == str(tmp_path / "my_designs.yaml")
+    assert cli.fidelities == ("thesis", "corrected") and cli.model["shaft"]["n_points"] == 19
+    assert cli.sources.designs[-1] == str(tmp_path / "my_designs.yaml")

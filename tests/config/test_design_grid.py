@@ -14,14 +14,14 @@ STUDY = "config/studies/roller_map.yaml"
 
 def test_the_roller_map_is_a_grid_of_roller_designs(project_config):
     config = load_config(STUDY)
-    grid = [d for d in config["designs"] if d.startswith("roller_map_")]
-    assert config["designs"][0] == "free_end" and len(grid) == 4 * 4
-    assert len(config["speeds_rpm"]) == 46 and config["speeds_rpm"][::45] == [1500, 6000]
-    entry = config["design_table"]["roller_map_1_2"]  # ODR index 1, viscosity index 2
+    grid = [d for d in config.designs if d.startswith("roller_map_")]
+    assert config.designs[0] == "free_end" and len(grid) == 4 * 4
+    assert len(config.speeds_rpm) == 46 and config.speeds_rpm[::45] == (1500, 6000)
+    entry = config.design("roller_map_1_2")  # ODR index 1, viscosity index 2
     assert entry["ODR"] == 0.748 and entry["viscous"] == 400.0e-6
-    assert entry["ODC"] == project_config["design_table"]["roller_1"]["ODC"]  # the rest from the base design
+    assert entry["ODC"] == project_config.design("roller_1")["ODC"]  # the rest from the base design
     assert "ODR = 0.748" in entry["title"]
-    clearances = sorted({(entry["ODC"] - config["design_table"][d]["ODR"]) / 2 for d in grid})
+    clearances = sorted({(entry["ODC"] - config.design(d)["ODR"]) / 2 for d in grid})
     assert clearances == pytest.approx([0.0005, 0.001, 0.002, 0.004])
 
 

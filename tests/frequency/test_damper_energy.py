@@ -30,7 +30,7 @@ def dissipated(model, motion):
 
 
 def rear_point_mass(project_config, design):
-    entry = project_config["design_table"][design]
+    entry = project_config.design(design)
     kind = entry["type"]
     if kind == "roller":
         return hand.roller(entry, 3000)["point_mass"]
@@ -42,7 +42,7 @@ def rear_point_mass(project_config, design):
 
 def rear_rotation_damper(project_config, design):
     """The damper [lbf·in·s/rad] that θ19 moving alone (extra DOF at rest) stretches."""
-    entry = project_config["design_table"][design]
+    entry = project_config.design(design)
     if entry["type"] == "roller":
         return hand.roller(entry, 3000)["friction"]
     if entry["type"] == "elastomer":
@@ -57,7 +57,7 @@ DESIGNS = ["free_end", "ideal_10", "ideal_100", "roller_1", "roller_4", "elastom
 def test_rigid_translation_stretches_the_bearings_and_bdamp(project_config, make_case, design):
     """Every point moves by 1 in together: only the ground dampers work (no inter-point damper)."""
     model = linear_model(make_case(design, 3000, "corrected"))
-    entry = project_config["design_table"][design]
+    entry = project_config.design(design)
     expected = BEARINGS + entry.get("bdamp", 0.0)
     assert dissipated(model, {p: 1.0 for p in range(19)}) == pytest.approx(math.pi * OMEGA * expected, rel=1e-12)
 
@@ -66,7 +66,7 @@ def test_rigid_translation_stretches_the_bearings_and_bdamp(project_config, make
 def test_rear_point_alone_stretches_cd18(project_config, make_case, design):
     """y19 alone (0.001 in): CD(18), computed from the rear point's mass, plus bdamp."""
     model = linear_model(make_case(design, 3000, "corrected"))
-    entry = project_config["design_table"][design]
+    entry = project_config.design(design)
     expected = hand.internal_damper(rear_point_mass(project_config, design)) + entry.get("bdamp", 0.0)
     assert dissipated(model, {18: 1e-3}) == pytest.approx(math.pi * OMEGA * expected * 1e-6, rel=1e-12)
 

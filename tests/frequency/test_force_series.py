@@ -15,7 +15,7 @@ from thesis_repro.model.excitation import connecting_rod_force, force_parameters
 
 @pytest.fixture(scope="module")
 def params(project_config):
-    return force_parameters(project_config["model"]["excitation"], np.float64, listing_pi=False)
+    return force_parameters(project_config.model["excitation"], np.float64, listing_pi=False)
 
 
 @pytest.mark.parametrize("distance", [1e-10, -1e-10])
@@ -69,7 +69,7 @@ def test_a_grid_missing_a_breakpoint_is_refused(params):
 
 
 def test_float32_parameters_are_refused(project_config):
-    params32 = force_parameters(project_config["model"]["excitation"], np.float32, listing_pi=False)
+    params32 = force_parameters(project_config.model["excitation"], np.float32, listing_pi=False)
     with pytest.raises(ValueError, match="float64"):
         force_series(params32, 8)
 

@@ -91,7 +91,7 @@ def step_mismatch(inputs, model, rng):
 
 def test_kernel_and_linear_model_take_the_same_step_for_every_design(project_config, make_case):
     rng = np.random.default_rng(7)
-    for design in sorted(project_config["design_table"]):
+    for design in sorted(project_config.design_table):
         case = make_case(design, 3000, "corrected")
         inputs, _ = kernel_inputs(case)
         mismatch = step_mismatch(inputs, linear_model(case), rng)

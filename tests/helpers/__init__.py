@@ -37,7 +37,7 @@ def read_reference(name: str) -> tuple[np.ndarray, np.ndarray]:
 
 def assert_design_rejected(config: dict, name: str, change: dict, fragments) -> None:
     """Changing design ``name`` by ``change`` is rejected with every fragment in the message."""
-    design = {**copy.deepcopy(config["design_table"][name]), **change}
+    design = {**copy.deepcopy(config.design(name)), **change}
     with pytest.raises(ConfigError) as info:
         validate_design(name, design, "designs.yaml")
     message = str(info.value)

@@ -67,8 +67,8 @@ def _write_configs(small: SmallResults) -> None:
 
 def _simulate(small: SmallResults, config: dict, store: Store) -> None:
     plan = build_plan(config)
-    files = {fidelity: {} for fidelity in config["fidelities"]}
-    for fidelity in config["fidelities"]:
+    files = {fidelity: {} for fidelity in config.fidelities}
+    for fidelity in config.fidelities:
         for design in DESIGNS:
             outputs = [small.results / run_file(fidelity, design, rpm) for rpm in SPEEDS]
             run_cases(prepare_cases(config, design, fidelity, SPEEDS), outputs, store=store, records=True)

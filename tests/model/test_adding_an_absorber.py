@@ -35,10 +35,10 @@ def ring_config(monkeypatch):
     monkeypatch.setitem(absorbers.absorber_types(), module.NAME, module)
     config = load_config()
     ring = yaml.safe_load(wf.guide_blocks("yaml")[2])["ring_400"]
-    for name, design in (("ring_400", ring), ("ring_loose", {**ring, "stiffness": 0.0})):
+    designs = {"ring_400": ring, "ring_loose": {**ring, "stiffness": 0.0}}
+    for name, design in designs.items():
         validate_design(name, design, str(wf.GUIDE))
-        config["design_table"][name] = design
-    return module, config
+    return module, config.with_design_entries(designs)
 
 
 def test_the_tuning_rule_puts_the_ring_mode_where_it_says(ring_config):
@@ -47,10 +47,10 @@ def test_the_tuning_rule_puts_the_ring_mode_where_it_says(ring_config):
     module, config = ring_config
     target, mu = 400.0, 0.05
     tuned = module.tuned_parameters(target, 0.002, mu)
-    design = config["design_table"]["ring_400"]
+    design = config.design("ring_400")
     assert design["stiffness"] == pytest.approx(tuned["stiffness"], rel=1e-4)
     assert design["damping"] == pytest.approx(tuned["damping"], rel=1e-2)
-    config["design_table"]["undamped"] = {**design, "damping": 0.0}
+    config = config.with_design_entries({"undamped": {**design, "damping": 0.0}})
     for name, zeta in (("undamped", 0.0), ("ring_400", np.sqrt(3 * mu / (8 * (1 + mu) ** 3)))):
         found = modes(linear_model(case_config(config, name, 4000, "corrected")))
         ring_share = np.abs(found.shapes[-1])      # the ring's row (its DOF is the last)

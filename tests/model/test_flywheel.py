@@ -25,7 +25,7 @@ TEXT_SWITCHES = {"flywheel_integer_dimensions": False}
 
 @pytest.fixture(scope="module")
 def crankshaft(project_config):
-    return build_crankshaft(project_config["model"], np.float32)
+    return build_crankshaft(project_config.model, np.float32)
 
 
 def test_thesis_fidelity_reproduces_the_flywheel_program(make_case):
@@ -98,7 +98,7 @@ def test_bad_flywheel_entries_are_rejected(project_config, change, fragments):
 
 
 def test_missing_flywheel_field_is_rejected(project_config):
-    design = copy.deepcopy(project_config["design_table"]["flywheel_3"])
+    design = copy.deepcopy(project_config.design("flywheel_3"))
     del design["IDF"]
     with pytest.raises(ConfigError, match="design 'flywheel_3'.*required field 'IDF'"):
         validate_design("flywheel_3", design, "designs.yaml")

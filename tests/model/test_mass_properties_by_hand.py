@@ -32,11 +32,11 @@ ROLLERS = ["roller_1", "roller_2", "roller_4", "roller_8"]
 @pytest.fixture(scope="module")
 def shaft(project_config):
     """The plain corrected crankshaft chain (float64, exact π)."""
-    return build_crankshaft(project_config["model"], np.float64, listing_pi=False)
+    return build_crankshaft(project_config.model, np.float64, listing_pi=False)
 
 
 def params_of(project_config, design, module, **change):
-    entry = copy.deepcopy(project_config["design_table"][design])
+    entry = copy.deepcopy(project_config.design(design))
     return {**{k: entry[k] for k in module.PARAMETERS if k in entry}, **change}
 
 

@@ -24,7 +24,7 @@ CORRECTED = {"roller_translation": "with_case", "roller_petroff_radius": "radius
 
 
 def roller_params(project_config, name="roller_1", **change):
-    design = copy.deepcopy(project_config["design_table"][name])
+    design = copy.deepcopy(project_config.design(name))
     return {**{k: design[k] for k in roller.PARAMETERS if k in design}, **change}
 
 
@@ -87,7 +87,7 @@ def test_corrected_roller_run_is_finite_and_plausible(make_case):
 
 def test_corrected_roller_filling_its_cavity_restores_the_solid_disk(project_config):
     """ODR → ODC, IDR = 0: case + rollers have the mass and inertia of the uncut disk."""
-    crankshaft = build_crankshaft(project_config["model"], np.float64, listing_pi=False)
+    crankshaft = build_crankshaft(project_config.model, np.float64, listing_pi=False)
     odc = 0.75
     odr = odc * (1 - 1e-12)
     params = roller_params(project_config, ODR=odr, tube_wall=odr / 2)
@@ -101,7 +101,7 @@ def test_corrected_roller_filling_its_cavity_restores_the_solid_disk(project_con
 
 
 def test_corrected_roller_translation_carries_the_rollers(project_config):
-    crankshaft = build_crankshaft(project_config["model"], np.float64, listing_pi=False)
+    crankshaft = build_crankshaft(project_config.model, np.float64, listing_pi=False)
     params = roller_params(project_config)
     missing = roller.assemble(crankshaft, params, {**CORRECTED, "roller_translation": "missing"}, 4000).chain
     carried = roller.assemble(crankshaft, params, CORRECTED, 4000).chain
@@ -112,7 +112,7 @@ def test_corrected_roller_translation_carries_the_rollers(project_config):
 
 
 def test_petroff_radius_switch_is_a_factor_eight(project_config):
-    crankshaft = build_crankshaft(project_config["model"], np.float64)
+    crankshaft = build_crankshaft(project_config.model, np.float64)
     params = roller_params(project_config)
     by_diameter = roller.assemble(crankshaft, params, LISTING, 3000).couplings[0].coefficients[0]
     by_radius = roller.assemble(crankshaft, params, {**LISTING, "roller_petroff_radius": "radius"},
@@ -141,7 +141,7 @@ def test_bad_roller_entries_are_rejected(project_config, change, fragments):
 
 
 def test_missing_roller_field_is_rejected(project_config):
-    design = copy.deepcopy(project_config["design_table"]["roller_9"])
+    design = copy.deepcopy(project_config.design("roller_9"))
     del design["ODC"]
     with pytest.raises(ConfigError, match="design 'roller_9'.*required field 'ODC'"):
         validate_design("roller_9", design, "designs.yaml")
@@ -151,7 +151,7 @@ def test_thesis_roller_designs_map_clearances_to_roller_diameters(project_config
     """Chapter Four: fluids and radial clearances of Rollers 1, 2, 4–9 (no design 3)."""
     expected = {1: (145e-6, 0.001), 2: (145e-6, 0.005), 4: (3.5e-6, 0.01), 5: (3.5e-6, 0.005),
                 6: (3.5e-6, 0.001), 7: (0.145e-6, 0.001), 8: (0.145e-6, 0.05), 9: (0.145e-6, 0.01)}
-    designs = project_config["design_table"]
+    designs = project_config.design_table
     assert "roller_3" not in designs
     for number, (viscosity, clearance) in expected.items():
         design = designs[f"roller_{number}"]
@@ -161,7 +161,7 @@ def test_thesis_roller_designs_map_clearances_to_roller_diameters(project_config
 
 def test_a_roller_may_be_given_by_its_radial_clearance(project_config, make_case):
     """Roller Design 1 written as the designer thinks of it, a 0.001 in film, is the listing's ODR = 0.748 in."""
-    design = {k: v for k, v in project_config["design_table"]["roller_1"].items() if k != "ODR"}
+    design = {k: v for k, v in project_config.design("roller_1").items() if k != "ODR"}
     design["clearance"] = 0.001
     validate_design("roller_1_by_clearance", design, "my_designs.yaml")
     assert roller.roller_diameter(design) == pytest.approx(0.748, abs=1e-15)
@@ -183,7 +183,7 @@ def test_a_roller_may_be_given_by_its_radial_clearance(project_config, make_case
     ({"ODR": None, "clearance": 0.375}, ["field 'clearance'", "leaves no roller", "< ODC/2"]),
 ])
 def test_bad_clearance_entries_are_rejected(project_config, change, fragments):
-    design = {k: v for k, v in project_config["design_table"]["roller_1"].items() if change.get(k, 0) is not None}
+    design = {k: v for k, v in project_config.design("roller_1").items() if change.get(k, 0) is not None}
     design.update({k: v for k, v in change.items() if v is not None})
     with pytest.raises(ConfigError) as error:
         validate_design("castor_roller", design, "my_designs.yaml")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 
@@ -11,6 +12,7 @@ import yaml
 
 import helpers.report as report_support
 from thesis_repro.cli.main import EXIT_CONFIG, main
+from thesis_repro.config.configuration import Sources
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError
 from thesis_repro.report.build import build_report
@@ -203,7 +205,7 @@ def test_missing_results_are_a_clear_error(small, tmp_path, capsys):
 
 
 def test_table_two_reproduces_the_text_total_and_the_listing_masses(project_config):
-    table = mass_table(project_config["model"])
+    table = mass_table(project_config.model)
     assert table.total_weight_text == pytest.approx(35.1553, abs=5e-4)
     assert table.rows[4]["mass_code"] == pytest.approx(0.0045781)    # point 5: the listing's crank web
     assert table.rows[4]["mass_text"] == pytest.approx(0.002956)     # Table 2's
@@ -313,9 +315,9 @@ def test_rk4_amplification_bounds():
 
 def test_config_hash_ignores_the_sources(tmp_path):
     config = load_config()
-    moved = {**config, "sources": {"model": "/elsewhere/model.yaml"}}
+    moved = dataclasses.replace(config, sources=Sources("/elsewhere/model.yaml", "/elsewhere/fidelities.yaml", ()))
     assert workflow_config_hash(config) == workflow_config_hash(moved)
-    assert workflow_config_hash(config) != workflow_config_hash({**config, "speeds_rpm": [4000]})
+    assert workflow_config_hash(config) != workflow_config_hash(config.replace(speeds_rpm=[4000]))
 
 
 def test_ids_are_unique_in_the_page(page):

@@ -43,7 +43,7 @@ def known(tmp_path_factory):
                                            "results_dir": str(root / "results")}))
     config = load_config(config_file)
     results = root / "results"
-    for fidelity in config["fidelities"]:
+    for fidelity in config.fidelities:
         for design, values in SUM_19.items():
             cases = [RunStatistics(run_file(fidelity, design, rpm), design, "plain", rpm, fidelity,
                                    "ok" if value is not None else "diverged", 0.7,

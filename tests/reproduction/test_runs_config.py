@@ -218,7 +218,7 @@ def test_describe_lists_the_configuration_by_speed(plan):
 
 def test_a_corrected_only_workflow_skips_every_thesis_run(project_config):
     """fidelities: [corrected] is not refused: every published (thesis) run is not_run, with the reason."""
-    config = {**project_config, "fidelities": ["corrected"]}
+    config = project_config.replace(fidelities=["corrected"])
     plan = build_plan(config)
     assert plan.variants == {}
     resolution = plan.resolve("free_end", "as_run", 3000)
@@ -229,7 +229,7 @@ def test_a_corrected_only_workflow_skips_every_thesis_run(project_config):
 
 
 def test_runs_of_designs_the_workflow_does_not_run_are_skipped_with_one_line(project_config):
-    config = {**project_config, "designs": ["free_end", "flywheel_1"]}
+    config = project_config.replace(designs=["free_end", "flywheel_1"])
     plan = build_plan(config)
     assert plan.resolve("ideal_10", "as_run", 3000).status == "not_selected"
     assert plan.resolve("free_end", "as_run", 3000).status == "planned"

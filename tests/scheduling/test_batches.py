@@ -31,7 +31,7 @@ def jobs(cases):
 def test_every_case_of_the_workflow_is_listed_once(cases, project_config):
     files = list(cases.cases)
     plain = [f for f in files if f.startswith("runs/") and f.count("/") == 3]
-    assert len(plain) == len(project_config["designs"]) * len(project_config["speeds_rpm"]) * 2
+    assert len(plain) == len(project_config.designs) * len(project_config.speeds_rpm) * 2
     assert set(cases.run_plan.variants) <= set(files)
     ablation = [f for f in files if f.startswith("ablation/")]
     assert ablation and sorted(ablation) == sorted(f for s in cases.ablation_plans for f in cases.ablation_files(s))

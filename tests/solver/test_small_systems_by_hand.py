@@ -161,7 +161,7 @@ def test_kernel_runs_each_absorber_as_the_hand_built_equations(project_config, m
     Measured: ≤ 6e-13 of each DOF group's largest value (translations, rotations, the extra DOF);
     a missing damper, a wrong inertia, coupling sign, stage time or CD differs by > 1e-6.
     """
-    system = SYSTEMS[design](project_config["design_table"][design])
+    system = SYSTEMS[design](project_config.design(design))
     case = short_chain_case(make_case, design, n_points=2, stiffness=BEARING_K, damping=BEARING_C,
                             damping_ratio=ZETA, revolutions=2, n_samples=100)
     start = np.zeros(system.mass.shape[0])

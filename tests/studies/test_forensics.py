@@ -123,7 +123,7 @@ def test_diverged_candidates_are_recorded_and_ranked_last(project_config, tmp_pa
     space is a diverged result, and the summary says so. Negative control: the baseline free-end
     run the Table 6 increases need is computed and finite."""
     spaces = load_spaces(project_config, _space(tmp_path / "s", SMALL))
-    config = {**project_config, "forensics_spaces": str(tmp_path / "s")}
+    config = project_config.replace(forensics_spaces=str(tmp_path / "s"))
     jobs = case_jobs(spaces, extra=baseline_files(config, spaces))
     paths = [p for job in jobs for p in job]
     run_forensic_cases(config, spaces, tmp_path, paths)

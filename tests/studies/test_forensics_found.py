@@ -53,7 +53,7 @@ def _diff_at(config, plan_config, kind, run, rpm, results):
 @pytest.mark.parametrize("run, rpm", found_configurations())
 def test_found_configuration_reproduces_its_block(tmp_path, run, rpm):
     config = load_config(None)
-    restricted = {**config, "speeds_rpm": [r for r in config["speeds_rpm"] if r == rpm]}
+    restricted = config.replace(speeds_rpm=[r for r in config.speeds_rpm if r == rpm])
     cells = _diff_at(config, restricted, "as_run", run, rpm, tmp_path / "as_run")
     assert cells, f"no published cells of {run} at {rpm} rev/min"
     assert all(d.as_run.status == "ok" for d in cells if d.flag not in ("typo", "inconsistent")), \

@@ -103,7 +103,7 @@ def study_config():
 def test_shipped_study_is_valid(study_config):
     study = robustness_study(study_config)
     assert study.n_samples == study.base_samples * (len(study.parameters) + 2)
-    assert study.fidelity == "corrected" and study.designs == tuple(study_config["designs"])
+    assert study.fidelity == "corrected" and study.designs == tuple(study_config.designs)
     assert all(p.reason for p in study.parameters)
 
 
@@ -125,11 +125,11 @@ def test_overrides_are_the_case_overrides(study_config):
     vector = np.full(len(study.parameters), 2.0)
     machine = evaluation.perturbed_config(evaluation.perturbed_model(study_config, study, vector), study, vector,
                                           "roller_9")
-    assert machine["model"]["bearings"]["stiffness"] == 2 * study_config["model"]["bearings"]["stiffness"]
-    assert machine["model"]["crank_web_masses"]["code"][1]["mass"] == \
-        2 * study_config["model"]["crank_web_masses"]["code"][1]["mass"]
-    assert machine["design_table"]["roller_9"]["viscous"] == 2 * study_config["design_table"]["roller_9"]["viscous"]
-    assert machine["design_table"]["elastomer_1"] == study_config["design_table"]["elastomer_1"]
+    assert machine.model["bearings"]["stiffness"] == 2 * study_config.model["bearings"]["stiffness"]
+    assert machine.model["crank_web_masses"]["code"][1]["mass"] == \
+        2 * study_config.model["crank_web_masses"]["code"][1]["mass"]
+    assert machine.design("roller_9")["viscous"] == 2 * study_config.design("roller_9")["viscous"]
+    assert machine.design("elastomer_1") == study_config.design("elastomer_1")
 
 
 # -- the refusal, the outcomes and the page, on synthetic evaluation files ------------------------

@@ -29,7 +29,7 @@ try:
 except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 
-RESULTS = SETTINGS.get("results_dir", "results")
+RESULTS = SETTINGS.results_dir
 RUN_PLAN = WORKFLOW_CASES.run_plan
 if RUN_PLAN.skipped_line():  # published runs of other fidelities or designs: skipped, not refused
     print(f"thesis-repro: {RUN_PLAN.skipped_line()}", file=sys.stderr)
@@ -47,7 +47,7 @@ ALL_RUNS = case_outputs(WORKFLOW_CASES.cases)
 
 def table_outputs(fidelity):
     """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
-    return [str(p) for design in SETTINGS["designs"]
+    return [str(p) for design in SETTINGS.designs
             for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
 
 
@@ -59,8 +59,8 @@ def ablation_tables(switch):
                                                 for p in design_table_paths(f"{root}/tables/{plan.fidelity}", design)]
 
 wildcard_constraints:
-    fidelity="|".join(SETTINGS["fidelities"]),
-    design="|".join(SETTINGS["designs"]),
+    fidelity="|".join(SETTINGS.fidelities),
+    design="|".join(SETTINGS.designs),
 
 
 # Every invocation (not dry runs) is recorded in the tracking store, {results_dir}/tracking.sqlite;

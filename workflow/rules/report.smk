@@ -13,7 +13,7 @@ TUNED_DESIGNS = REPORT_SETTINGS.tuned_designs(SETTINGS)
 ABLATION_OUTPUTS = [f"{RESULTS}/ablation/{switch}/diff.json" for switch in ABLATION_SWITCHES]
 DIVERGENCE_OUTPUT = f"{RESULTS}/findings/elastomer_divergence.json"
 BEYOND_OUTPUTS = [f"{RESULTS}/beyond/modes.nc", f"{RESULTS}/beyond/campbell.nc", f"{RESULTS}/beyond/agreement.nc",
-                  *(f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]),
+                  *(f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS.designs),
                   *(f"{RESULTS}/beyond/tuning/{design}.nc" for design in TUNED_DESIGNS)]
 REPORT_OUTPUT = str(report_file(SETTINGS))
 # a design grid (config/studies/roller_map.yaml) gets a study page beside the report, with its table
@@ -59,7 +59,7 @@ rule elastomer_divergence:
     output:
         DIVERGENCE_OUTPUT,
     params:
-        designs=SETTINGS["designs"],
+        designs=list(SETTINGS.designs),
     threads: 1
     resources:  # measured 292 MB, 4 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1000,
@@ -79,7 +79,7 @@ rule beyond_modes:
         modes=f"{RESULTS}/beyond/modes.nc",
         campbell=f"{RESULTS}/beyond/campbell.nc",
     params:
-        designs=SETTINGS["designs"],  # re-run when the workflow's designs change
+        designs=list(SETTINGS.designs),  # re-run when the workflow's designs change
     threads: 1
     resources:  # measured 258 MB, 27 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1000,
@@ -94,11 +94,11 @@ rule beyond_modes:
 
 rule beyond_agreement:
     input:
-        table_outputs("corrected") if "corrected" in SETTINGS["fidelities"] else [],
+        table_outputs("corrected") if "corrected" in SETTINGS.fidelities else [],
     output:
         f"{RESULTS}/beyond/agreement.nc",
     params:
-        designs=SETTINGS["designs"],
+        designs=list(SETTINGS.designs),
     threads: 1
     resources:  # measured 504 MB, 7 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1100,
@@ -117,9 +117,9 @@ rule beyond_sweep:
     input:
         REPORT_SETTINGS_FILE,
     output:
-        [f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]],
+        [f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS.designs],
     params:
-        designs=SETTINGS["designs"],
+        designs=list(SETTINGS.designs),
     threads: 1
     resources:  # measured 646 MB, 15 s for one design before they shared a job (results/benchmarks/, docs/cluster.md)
         mem_mb=1200,
@@ -164,7 +164,7 @@ rule report:
     output:
         REPORT_OUTPUT,
     params:
-        designs=SETTINGS["designs"],
+        designs=list(SETTINGS.designs),
         # the forensic search's findings when it has been run (`snakemake forensics`): a param,
         # not an input, so that the default target never schedules the search (forensics.smk)
         forensics=lambda wildcards: forensics_fingerprint(),
@@ -186,8 +186,8 @@ if GRID is not None:
         input:
             ALL_TABLES,
             # the run records of the compared plain runs say why a case has no value
-            [str(record_path(f"{RESULTS}/{run_file(f, d, rpm)}")) for f in SETTINGS["fidelities"]
-             for d in [GRID.baseline, *GRID.designs] for rpm in SETTINGS["speeds_rpm"]],
+            [str(record_path(f"{RESULTS}/{run_file(f, d, rpm)}")) for f in SETTINGS.fidelities
+             for d in [GRID.baseline, *GRID.designs] for rpm in SETTINGS.speeds_rpm],
             template_files(),
         output:
             page=STUDY_OUTPUTS[0],

@@ -31,7 +31,7 @@ if ROBUSTNESS is not None:
         params:
             job=lambda wildcards: int(wildcards.job),
             # re-run when what the evaluation depends on changes (not the RK4 check's settings)
-            study={k: v for k, v in SETTINGS["robustness"].items() if k in ("fidelity", "sampler", "parameters", "jobs")},
+            study={k: v for k, v in SETTINGS.robustness.items() if k in ("fidelity", "sampler", "parameters", "jobs")},
         wildcard_constraints:
             job=r"\d+",
         threads: 1
@@ -49,7 +49,7 @@ if ROBUSTNESS is not None:
         output:
             f"{RESULTS}/{ROBUSTNESS_RK4_FILE}",
         params:
-            study={k: v for k, v in SETTINGS["robustness"].items() if k in ("fidelity", "sampler", "parameters",
+            study={k: v for k, v in SETTINGS.robustness.items() if k in ("fidelity", "sampler", "parameters",
                                                                            "rk4_check")},
         threads: 1
         resources:  # measured 681 MB, 778 s for 8 cases under a load average of 20 (docs/robustness.md)

@@ -8,13 +8,13 @@ from thesis_repro.reproduction.published import default_directory as published_d
 from thesis_repro.storage.layout import design_table_paths, run_file
 
 TABLE_FILES = {
-    fidelity: {design: [run_file(fidelity, design, rpm) for rpm in SETTINGS["speeds_rpm"]]
-               + RUN_PLAN.variant_files(fidelity, design) for design in SETTINGS["designs"]}
-    for fidelity in SETTINGS["fidelities"]
+    fidelity: {design: [run_file(fidelity, design, rpm) for rpm in SETTINGS.speeds_rpm]
+               + RUN_PLAN.variant_files(fidelity, design) for design in SETTINGS.designs}
+    for fidelity in SETTINGS.fidelities
 }
 
 
-ALL_TABLES = [path for fidelity in SETTINGS["fidelities"] for path in table_outputs(fidelity)]
+ALL_TABLES = [path for fidelity in SETTINGS.fidelities for path in table_outputs(fidelity)]
 DIFF_OUTPUTS = [f"{RESULTS}/diff.md", f"{RESULTS}/diff.json"]
 
 

@@ -28,8 +28,8 @@ def output_paths(output: Path, speeds: list[float]) -> list[Path]:
 def command_simulate(args: argparse.Namespace) -> int:
     """Run one design at one or more speeds and write a NetCDF file per speed."""
     config = load_config(args.config)
-    fidelities = sorted(config["fidelity_table"])
-    if args.fidelity not in config["fidelity_table"]:
+    fidelities = sorted(config.fidelity_table)
+    if args.fidelity not in config.fidelity_table:
         raise ConfigError(f"--fidelity: {args.fidelity!r}; allowed: {', '.join(fidelities)}")
     if len(set(args.rpm)) != len(args.rpm):
         raise ConfigError(f"--rpm: {' '.join(f'{r:g}' for r in args.rpm)}: a speed is given twice")
@@ -48,11 +48,11 @@ def command_simulate(args: argparse.Namespace) -> int:
 def command_designs(args: argparse.Namespace) -> int:
     """Print the configured designs with their parameters and units."""
     config = load_config(args.config)
-    name_width = max(len(name) for name in config["design_table"])
-    type_width = max(len(design["type"]) for design in config["design_table"].values())
-    for name, design in config["design_table"].items():
+    name_width = max(len(name) for name in config.design_table)
+    type_width = max(len(design["type"]) for design in config.design_table.values())
+    for name, design in config.design_table.items():
         module = absorber_type(design["type"])
-        marker = "*" if name in config["designs"] else " "
+        marker = "*" if name in config.designs else " "
         print(f"{marker} {name:<{name_width}}  {design['type']:<{type_width}}  {design.get('title', '')}".rstrip())
         for key, spec in module.PARAMETERS.items():
             if key in design:

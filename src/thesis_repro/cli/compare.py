@@ -7,6 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import load_config
 from thesis_repro.reproduction.comparison import (
     DEFAULT_BASELINE,
@@ -26,7 +27,7 @@ def command_compare(args: argparse.Namespace) -> int:
     the configuration does not run but the results hold is compared with the design entry of its
     case files (one note on stderr says so)."""
     config = load_config(args.config)
-    results_dir = args.results or Path(config.get("results_dir", "results"))
+    results_dir = args.results or Path(config.results_dir)
     points = (args.point,) if args.point else THESIS_POINTS
     speed_range = tuple(args.range) if args.range else None
     held_fidelity = SWEEP_FIDELITY if args.source == "sweep" else (args.fidelity or _default_fidelity(config))
@@ -47,8 +48,8 @@ def command_compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def _default_fidelity(config: dict) -> str:
-    return "corrected" if "corrected" in config["fidelities"] else config["fidelities"][0]
+def _default_fidelity(config: Config) -> str:
+    return "corrected" if "corrected" in config.fidelities else config.fidelities[0]
 
 
 def add_commands(commands, add_config_argument) -> None:

@@ -21,7 +21,7 @@ EXIT_STALE = 1
 
 def command_crate(args: argparse.Namespace) -> int:
     """Write the run crate of a results directory."""
-    results = args.results if args.results is not None else Path(load_config(args.config).get("results_dir", "results"))
+    results = args.results if args.results is not None else Path(load_config(args.config).results_dir)
     start = time.perf_counter()
     summary = build_run_crate(results, args.output, include_data=args.include_data, workdir=args.workdir,
                               agent=args.agent, agent_id=args.agent_id)

@@ -14,7 +14,7 @@ def command_report(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     results = args.results
     if results is None:  # the config's results_dir, relative to the working directory (as thesis-repro diff)
-        results = Path(config.get("results_dir", "results"))
+        results = Path(config.results_dir)
     path = build_report(config, results, args.output or report_file(config))
     print(f"wrote {path}")
     return 0

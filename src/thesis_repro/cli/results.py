@@ -9,6 +9,7 @@ from pathlib import Path
 
 import xarray as xr
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, StatisticsError
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, run_statistics
@@ -20,8 +21,8 @@ from thesis_repro.reproduction.diff.markdown import diff_markdown
 from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, STATISTICS_TABLES
 
 
-def _default_results(config: dict) -> Path:
-    return Path(config.get("results_dir", "results"))
+def _default_results(config: Config) -> Path:
+    return Path(config.results_dir)
 
 
 def command_diff(args: argparse.Namespace) -> int:

@@ -16,38 +16,28 @@ import math
 
 import yaml
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import check_fidelity, check_model_points, validate_against_schema, validate_design
 from thesis_repro.errors import ConfigError
 
 
-def check_design(config: dict, design: str) -> None:
-    """Raise :class:`ConfigError` (a ``ValueError``) naming the field ``design`` and the allowed
-    designs if ``design`` is not an entry of the loaded configuration's design table."""
-    if design not in config["design_table"]:
-        raise ConfigError(f"design: {design!r} is not defined; allowed: {', '.join(sorted(config['design_table']))}")
-
-
-def case_config(config: dict, design: str, rpm: float, fidelity: str) -> dict:
+def case_config(config: Config, design: str, rpm: float, fidelity: str) -> dict:
     """The effective configuration of one case (design × speed × fidelity).
 
     Keys: ``design`` (name), ``rpm`` [rev/min], ``fidelity`` (name), ``absorber`` (the
     design entry), ``switches``, ``solver``, ``model``.
     """
-    check_design(config, design)
-    if fidelity not in config["fidelity_table"]:
-        raise ConfigError(f"fidelity {fidelity!r} is not defined; allowed: "
-                          f"{', '.join(sorted(config['fidelity_table']))}")
+    absorber, entry = config.design(design), config.fidelity(fidelity)
     if isinstance(rpm, bool) or not isinstance(rpm, (int, float)) or not rpm > 0 or not math.isfinite(rpm):
         raise ConfigError(f"rpm: {rpm!r} must be a positive number of rev/min")
-    entry = config["fidelity_table"][fidelity]
     return {
         "design": design,
         "rpm": rpm,
         "fidelity": fidelity,
-        "absorber": copy.deepcopy(config["design_table"][design]),
+        "absorber": copy.deepcopy(absorber),
         "switches": copy.deepcopy(entry["switches"]),
         "solver": copy.deepcopy(entry["solver"]),
-        "model": copy.deepcopy(config["model"]),
+        "model": copy.deepcopy(config.model),
     }
 
 
@@ -78,7 +68,7 @@ def _parse_value(text: str):
     return value
 
 
-def apply_overrides(case: dict, assignments: list[str] | None, config: dict | None = None) -> dict:
+def apply_overrides(case: dict, assignments: list[str] | None) -> dict:
     """Apply ``KEY=VALUE`` overrides to a case configuration and re-validate it.
 
     ``KEY`` is a short name (a design parameter, a solver setting or a switch, e.g.

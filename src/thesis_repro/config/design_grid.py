@@ -18,6 +18,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 
 #: The design a grid is compared with unless ``design_grid.baseline`` names another.
@@ -59,18 +60,18 @@ def _grid_points(grid: dict):
         yield f"{grid['name']}_{'_'.join(map(str, indices))}", indices, point
 
 
-def design_grid(config: dict) -> DesignGrid | None:
+def design_grid(config: Config) -> DesignGrid | None:
     """The :class:`DesignGrid` of a loaded workflow configuration (None without ``design_grid``).
     ConfigError naming the field when the baseline is not among the workflow's designs or a
     speed range is empty or holds none of the workflow's speeds."""
-    grid = config.get("design_grid")
+    grid = config.design_grid
     if grid is None:
         return None
     baseline = grid.get("baseline", DEFAULT_BASELINE)
-    if baseline not in config["designs"]:
+    if baseline not in config.designs:
         raise ConfigError(f"design_grid.baseline: {baseline!r} is not among the workflow's designs; allowed: "
-                          f"{', '.join(config['designs'])} (add it to designs, or name another baseline)")
-    speeds = config["speeds_rpm"]
+                          f"{', '.join(config.designs)} (add it to designs, or name another baseline)")
+    speeds = config.speeds_rpm
     ranges = tuple(tuple(float(v) for v in r) for r in grid.get("speed_ranges_rpm", [[min(speeds), max(speeds)]]))
     for k, (low, high) in enumerate(ranges):
         if not low <= high or not any(low <= rpm <= high for rpm in speeds):

@@ -25,6 +25,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from thesis_repro.config.configuration import Config, Sources
 from thesis_repro.config.design_grid import design_grid, grid_designs
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_types
@@ -274,9 +275,10 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
 
     The shipped defaults (:data:`DEFAULT_CONFIG`), then the user's file ``path`` (if any),
     then ``overrides`` (top-level workflow keys, as Snakemake's ``config`` gives them) are
-    merged with :func:`merge_config`. Returns a dict with the workflow keys plus ``model``,
-    ``fidelity_table`` and ``design_table`` (the parsed data files) and ``sources`` (their
-    paths; ``designs`` lists every designs file). ``command_line`` are the values given as
+    merged with :func:`merge_config`. Returns a :class:`~thesis_repro.config.configuration.Config`:
+    the workflow settings, and apart from them the ``model``, ``fidelity_table`` and
+    ``design_table`` (the parsed data files) and their ``sources`` (``designs``: every designs
+    file). ``command_line`` are the values given as
     ``snakemake --config KEY=VALUE`` (already part of ``overrides``): an error in one of them
     names ``snakemake --config`` as its source. Text values are typed as the schema says
     (:func:`coerce_to_schema`).
@@ -326,13 +328,13 @@ def load_config(path: Path | str | None = None, overrides: dict | None = None,
                               f"allowed: {', '.join(sorted(fidelities))}")
     if "robustness" in config:  # its cross-field checks: thesis_repro.config.robustness.robustness_study
         validate_against_schema(config["robustness"], "robustness", f"{source}: robustness")
+    loaded = Config(config, model, fidelities, designs,
+                    Sources(str(model_file), str(fidelities_file), tuple(str(p) for p in sources["designs"])))
     try:
-        design_grid(config)  # the study's baseline and speed ranges, before any job
+        design_grid(loaded)  # the study's baseline and speed ranges, before any job
     except ConfigError as error:
         raise ConfigError(f"{source}: {error}") from None
-    return {**config, "model": model, "fidelity_table": fidelities, "design_table": designs,
-            "sources": {"model": str(model_file), "fidelities": str(fidelities_file),
-                        "designs": [str(p) for p in sources["designs"]]}}
+    return loaded
 
 
 def _model_point_lists(model: dict):
@@ -351,7 +353,7 @@ def _model_point_lists(model: dict):
             yield f"excitation.firing.{scheme}.{i}.point", [entry["point"]]
 
 
-def load_workflow_config(snakemake_config: dict, command_line: dict | None = None) -> dict:
+def load_workflow_config(snakemake_config: dict, command_line: dict | None = None) -> Config:
     """The configuration as the Snakemake workflow sees it: the shipped defaults with
     Snakemake's ``config`` (``config/config.yaml``, ``--configfile``, ``--config``) merged
     on top, then validated like :func:`load_config`; ``command_line`` are the ``--config``

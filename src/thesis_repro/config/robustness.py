@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 
 from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 
 #: The fidelity of the study's evaluations unless the section names it (the only one allowed).
@@ -83,7 +84,7 @@ class RobustnessStudy:
         return self.base_samples * (len(self.parameters) + 2)
 
 
-def _parameter(name: str, entry: dict, config: dict) -> UncertainParameter:
+def _parameter(name: str, entry: dict, config: Config) -> UncertainParameter:
     where = f"robustness.parameters.{name}"
     low, high = (float(v) for v in entry["factor"])
     if not low < high:
@@ -96,7 +97,7 @@ def _parameter(name: str, entry: dict, config: dict) -> UncertainParameter:
     if types and len(absorber_paths) != len(entry["paths"]):
         raise ConfigError(f"{where}.paths: types are given, so every path must be absorber.*; split the model paths "
                           f"into a parameter of their own")
-    designs = {d: config["design_table"][d] for d in config["designs"]}
+    designs = {d: config.design(d) for d in config.designs}
     known = sorted({e["type"] for e in designs.values()})
     for kind in types:
         if kind not in known:
@@ -105,9 +106,9 @@ def _parameter(name: str, entry: dict, config: dict) -> UncertainParameter:
     parameter = UncertainParameter(name, tuple(entry["paths"]), types, entry.get("distribution", "uniform"),
                                    low, high, entry["reason"])
     # one design of each type the parameter applies to (model paths: the first design)
-    checked = [next(d for d, e in designs.items() if e["type"] == kind) for kind in types] or [config["designs"][0]]
+    checked = [next(d for d, e in designs.items() if e["type"] == kind) for kind in types] or [config.designs[0]]
     for design in checked:
-        case = case_config(config, design, float(config["speeds_rpm"][0]), STUDY_FIDELITY)
+        case = case_config(config, design, float(config.speeds_rpm[0]), STUDY_FIDELITY)
         for path in parameter.paths:
             try:
                 value = nominal_value(case, path)
@@ -136,12 +137,12 @@ def nominal_value(case: dict, path: str) -> float:
     return float(target)
 
 
-def robustness_study(config: dict) -> RobustnessStudy | None:
+def robustness_study(config: Config) -> RobustnessStudy | None:
     """The :class:`RobustnessStudy` of a loaded configuration (None without ``robustness``);
     ConfigError naming the field for what the schema cannot check: a factor's bounds, a path
     that does not exist in the case configuration of the designs it applies to, an absorber type
     none of the workflow's designs has, a base sample count that is not a power of two."""
-    section = config.get("robustness")
+    section = config.robustness
     if section is None:
         return None
     sampler = section["sampler"]
@@ -153,7 +154,7 @@ def robustness_study(config: dict) -> RobustnessStudy | None:
     check = section["rk4_check"]
     fidelity = section.get("fidelity", STUDY_FIDELITY)
     revolutions = int(check.get("revolutions", DEFAULT_RK4_REVOLUTIONS))
-    base = config["fidelity_table"][fidelity]["solver"]["revolutions"]
+    base = config.fidelity(fidelity)["solver"]["revolutions"]
     if revolutions < base or (revolutions - base) % 2:
         raise ConfigError(f"robustness.rk4_check.revolutions: {revolutions} must be the {fidelity} fidelity's "
                           f"{base} plus whole 4-stroke cycles (an even number of revolutions more), so that the "
@@ -164,5 +165,5 @@ def robustness_study(config: dict) -> RobustnessStudy | None:
                            confidence=float(section.get("confidence", DEFAULT_CONFIDENCE)),
                            jobs=int(section.get("jobs", DEFAULT_JOBS)),
                            fidelity=fidelity,
-                           designs=tuple(config["designs"]), speeds_rpm=tuple(float(r) for r in config["speeds_rpm"]),
+                           designs=tuple(config.designs), speeds_rpm=tuple(float(r) for r in config.speeds_rpm),
                            report_file=section.get("report_file"))

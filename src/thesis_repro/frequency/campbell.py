@@ -19,7 +19,8 @@ import numpy as np
 import scipy.optimize
 import xarray as xr
 
-from thesis_repro.config.case import case_config, check_design
+from thesis_repro.config.case import case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.frequency.linear import models_by_speed
 from thesis_repro.frequency.modal import damped_frequencies
 
@@ -66,7 +67,7 @@ class ModesBySpeed:
     A machine that does not change with speed is decomposed once for all speeds; a
     speed-dependent one once per speed asked."""
 
-    def __init__(self, config: dict, design: str, rpms):
+    def __init__(self, config: Config, design: str, rpms):
         grid = np.asarray(rpms, dtype=np.float64)
         self._model_at = models_by_speed(case_config(config, design, float(grid[0]), LINEAR_FIDELITY), float(grid[-1]))
         self._last = (None, None)  # the last model asked and its (frequencies, damping ratios)
@@ -79,12 +80,12 @@ class ModesBySpeed:
         return self._last[1]
 
 
-def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> xr.Dataset:
+def campbell(config: Config, design: str, rpms, n_modes: int = 6, orders=None) -> xr.Dataset:
     """Natural frequencies of ``design`` at each speed, with the order lines.
 
     Args:
         config: the loaded project configuration (:func:`thesis_repro.config.loader.load_config`).
-        design: a design name of ``config["design_table"]``.
+        design: a design name of ``config.design_table``.
         rpms: increasing engine speeds [rev/min].
         n_modes: how many of the lowest damped modes to keep.
         orders: engine orders to draw (default: half orders up to 550 Hz at the top speed).
@@ -96,7 +97,7 @@ def campbell(config: dict, design: str, rpms, n_modes: int = 6, orders=None) -> 
     grid = _speed_grid(rpms)
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise ValueError(f"n_modes: must be a positive integer, got {n_modes!r}")
-    check_design(config, design)
+    config.design(design)  # ConfigError naming the allowed designs
     orders = engine_orders(550.0, grid[-1]) if orders is None else np.asarray(orders, dtype=np.float64)
     if orders.ndim != 1 or orders.size == 0 or not np.all(orders > 0):
         raise ValueError(f"orders: need a 1-D list of positive engine orders, got {orders!r}")
@@ -132,7 +133,7 @@ def critical_grid(rpm_range, grid_step: float = 50.0) -> np.ndarray:
     return np.unique(np.append(np.arange(low, high, grid_step), high))
 
 
-def critical_speeds(config: dict, design: str, rpm_range=(1500.0, 6000.0), orders=None, n_modes: int = 6,
+def critical_speeds(config: Config, design: str, rpm_range=(1500.0, 6000.0), orders=None, n_modes: int = 6,
                     grid_step: float = 50.0, table: xr.Dataset | None = None) -> list[CriticalSpeed]:
     """Every crossing o · rpm / 60 = f_m(rpm) inside ``rpm_range`` [rev/min].
 

@@ -31,7 +31,8 @@ import xarray as xr
 from numba import njit
 from scipy.signal import CZT
 
-from thesis_repro.config.case import case_config, check_design
+from thesis_repro.config.case import case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.frequency.force_series import MAX_HARMONICS, force_series
 from thesis_repro.frequency.linear import (
     LinearModel,
@@ -462,7 +463,7 @@ def responses(case: dict, rpms, points=THESIS_POINTS, max_frequency_hz: float = 
         yield _steady_state(response, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
 
 
-def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ,
+def sweep(config: Config, design: str, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ,
           max_order: float = 12.0) -> xr.Dataset:
     """Band statistics and order amplitudes of ``design`` at every speed of ``rpms`` [rev/min].
 
@@ -473,7 +474,7 @@ def sweep(config: dict, design: str, rpms, points=THESIS_POINTS, max_frequency_h
     statistics of the corrected window — and ``order_amplitude`` (rpm, order, point) [in] for
     the half orders 0.5 … ``max_order`` (a waterfall / order-tracking plot).
     """
-    check_design(config, design)
+    config.design(design)  # ConfigError naming the allowed designs
     grid = speed_array(rpms)
     orders = 0.5 * np.arange(1, int(np.floor(2 * max_order)) + 1)
     if orders.size == 0:

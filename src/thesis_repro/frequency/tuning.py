@@ -24,7 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from thesis_repro.config.case import case_config, check_design
+from thesis_repro.config.case import case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import validate_design
 from thesis_repro.errors import ConfigError
 from thesis_repro.frequency.steady_state import (
@@ -72,22 +73,22 @@ def speed_grid(rpm_range, n_speeds: int) -> np.ndarray:
     return np.linspace(low, high, n_speeds)
 
 
-def with_parameters(config: dict, design: str, parameters: dict) -> dict:
+def with_parameters(config: Config, design: str, parameters: dict) -> Config:
     """A copy of ``config`` whose design ``design`` has ``parameters`` replaced (validated:
     ``ConfigError`` naming the field for an unknown or impossible value)."""
-    entry = {**copy.deepcopy(config["design_table"][design]), **{k: float(v) for k, v in parameters.items()}}
+    entry = {**copy.deepcopy(config.design(design)), **{k: float(v) for k, v in parameters.items()}}
     validate_design(design, entry, "tuning")
-    return {**config, "design_table": {**config["design_table"], design: entry}}
+    return config.with_design_entries({design: entry})
 
 
-def band_energy(config: dict, design: str, rpms, parameters: dict | None = None, point: int = 19,
+def band_energy(config: Config, design: str, rpms, parameters: dict | None = None, point: int = 19,
                 max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> float:
     """J = mean over ``rpms`` [rev/min] of the band sum at ``point`` [in], for ``design`` with
     ``parameters`` replaced (corrected fidelity, exact steady state)."""
     return float(np.mean(band_sums(config, design, rpms, parameters, point, max_frequency_hz)))
 
 
-def band_sums(config: dict, design: str, rpms, parameters: dict | None = None, point: int = 19,
+def band_sums(config: Config, design: str, rpms, parameters: dict | None = None, point: int = 19,
               max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> np.ndarray:
     """The band sum at ``point`` [in] at each speed of ``rpms`` [rev/min] (1-D), for ``design``
     with ``parameters`` replaced: the ``sum`` column of :func:`~thesis_repro.frequency.steady_state.sweep`
@@ -99,9 +100,9 @@ def band_sums(config: dict, design: str, rpms, parameters: dict | None = None, p
                      for state in responses(case, grid, (point,), max_frequency_hz)])
 
 
-def _check_bounds(config: dict, design: str, bounds: dict) -> dict:
-    check_design(config, design)
-    parameters = absorber_type(config["design_table"][design]["type"]).PARAMETERS
+def _check_bounds(config: Config, design: str, bounds: dict) -> dict:
+    config.design(design)  # ConfigError naming the allowed designs
+    parameters = absorber_type(config.design(design)["type"]).PARAMETERS
     if not bounds:
         raise ValueError("bounds: name at least one parameter to tune, e.g. {'ODF': (4.0, 8.0)}")
     checked = {}
@@ -116,7 +117,7 @@ def _check_bounds(config: dict, design: str, bounds: dict) -> dict:
     return checked
 
 
-def tune(config: dict, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_speeds: int = 46,
+def tune(config: Config, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_speeds: int = 46,
          point: int = 19, max_evaluations: int = 200,
          max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> TuningResult:
     """Minimise J over the parameters named in ``bounds`` (name → (low, high), the type's units),
@@ -162,7 +163,7 @@ def tune(config: dict, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_
         value = evaluate(u)
         return value if math.isfinite(value) else 1e6  # a finite wall for the line searches
 
-    start_unit = to_unit(config["design_table"][design])
+    start_unit = to_unit(config.design(design))
     start = evaluate(start_unit)
     if math.isinf(start):
         raise ValueError(f"bounds: the starting design {to_value(start_unit)} (the design's values clipped into "
@@ -177,7 +178,7 @@ def tune(config: dict, design: str, bounds: dict, rpm_range=(1500.0, 6000.0), n_
                         message=str(found.message))
 
 
-def verify(config: dict, design: str, checks, point: int = 19) -> list[tuple[float, float, float]]:
+def verify(config: Config, design: str, checks, point: int = 19) -> list[tuple[float, float, float]]:
     """Check tuned designs with the RK4 solver: for each ``(parameters, rpm)`` of ``checks``
     (tuned values in the type's units, speed in rev/min), ``(rpm, steady-state sum, RK4 sum)``
     [rev/min, in, in] at ``point`` (corrected fidelity, 150 revolutions). The RK4 runs are one

@@ -35,9 +35,9 @@ def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, l
 
     def work():
         config, settings = configurations(snakemake_config)
-        modes = modes_dataset(config, config["designs"], settings.modes_rpm, settings.n_modes)
+        modes = modes_dataset(config, config.designs, settings.modes_rpm, settings.n_modes)
         write_atomic(modes, modes_output)
-        write_atomic(campbell_dataset(config, config["designs"], settings.campbell_rpm, settings.n_modes),
+        write_atomic(campbell_dataset(config, config.designs, settings.campbell_rpm, settings.n_modes),
                      campbell_output)
         if modes.attrs.get("skipped"):
             logger.info("%s", modes.attrs["skipped"])
@@ -53,7 +53,7 @@ def agreement_job(snakemake_config: dict, output: str, log_path: str) -> None:
     def work():
         config, _ = configurations(snakemake_config)
         results_dir = results_root(output, AGREEMENT_FILE)
-        write_atomic(agreement_dataset(config, results_dir, config["designs"]), output)
+        write_atomic(agreement_dataset(config, results_dir, config.designs), output)
         logger.info("wrote %s", output)
 
     guarded_job(log_path, work)

@@ -51,7 +51,7 @@ class Beyond:
         self.config = results.config
 
     def _title(self, design: str) -> str:
-        return self.config["design_table"].get(design, {}).get("title", design)
+        return self.config.design_table.get(design, {}).get("title", design)
 
     # -- modes and Campbell --------------------------------------------------------------------
 
@@ -156,7 +156,7 @@ class Beyond:
 
     def sweep(self) -> Section:
         """The dense sweep of the band sums [in] with the RK4 runs, order tracking and waterfall."""
-        designs = list(self.config["designs"])
+        designs = list(self.config.designs)
         found = {d: _open(self.directory / "sweep" / f"{d}.nc") for d in designs}
         missing = [d for d, data in found.items() if data is None]
         blocks = [text("Not computed yet: the sweeps of {} (run <code>snakemake -j2</code>).", ", ".join(missing))
@@ -168,7 +168,7 @@ class Beyond:
         for point in (19, 10):
             curves = {self._title(d): (data["rpm"].values, data["sum"].sel(point=point).values)
                       for d, data in found.items()}
-            marks = {self._title(d): {c.rpm: c.statistics[f"sum_{point}"] for rpm in self.config["speeds_rpm"]
+            marks = {self._title(d): {c.rpm: c.statistics[f"sum_{point}"] for rpm in self.config.speeds_rpm
                                       for c in [self.results.plain("corrected", d, float(rpm))] if c.ok}
                      for d in found}
             blocks.append(Figure(f"beyond-sweep-{point}", f"Dense sweep: band sum at point {point}",

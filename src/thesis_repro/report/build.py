@@ -17,6 +17,7 @@ from pathlib import Path
 import jinja2
 from markupsafe import Markup
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.report import (
     beyond,
     chapter_four,
@@ -43,9 +44,9 @@ SECTIONS = (summary, chapter_two, chapter_three, chapter_four, findings, forensi
 DEFAULT_OUTPUT = Path("reports") / "index.html"
 
 
-def report_file(config: dict) -> Path:
+def report_file(config: Config) -> Path:
     """Where the report of a workflow configuration goes: its ``report_file``, else :data:`DEFAULT_OUTPUT`."""
-    return Path(config.get("report_file") or DEFAULT_OUTPUT)
+    return Path(config.report_file or DEFAULT_OUTPUT)
 
 
 TEMPLATE = "index.html.j2"
@@ -135,7 +136,7 @@ def render(sections: list[Section], provenance, title: str, lead: Markup = LEAD,
 # --------------------------------------------------------------------------------------------
 
 
-def build_report(config: dict, results_dir: Path | str, output: Path | str,
+def build_report(config: Config, results_dir: Path | str, output: Path | str,
                  settings_file: Path | str | None = None) -> Path:
     """Build the report from the results in ``results_dir`` for the loaded workflow
     ``config`` and write it to ``output`` (atomically): every section of :data:`SECTIONS` from

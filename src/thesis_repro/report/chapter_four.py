@@ -58,7 +58,7 @@ class ChapterFour:
         diff, results, reference = context.diff, context.results, context.settings.reference
         self.diff, self.results, self.reference = diff, results, reference
         self.plan = results.plan
-        self.speeds = [float(r) for r in results.config["speeds_rpm"]]
+        self.speeds = [float(r) for r in results.config.speeds_rpm]
 
     # -- helpers -----------------------------------------------------------------------------
 

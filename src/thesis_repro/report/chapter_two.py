@@ -145,7 +145,7 @@ def figure_seven(results: ResultSet) -> Figure:
 def section(context: ReportContext) -> Section:
     """Chapter Two: Figures 1–7 and Tables 1–2."""
     config, results = context.config, context.results
-    model = config["model"]
+    model = config.model
     return Section("chapter-two", "Chapter Two: the crankshaft model", [
         text("Regenerated from <code>config/model.yaml</code> and the excitation code; Figure 7 from the "
              "thesis-fidelity free-end run."),

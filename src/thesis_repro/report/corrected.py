@@ -42,7 +42,7 @@ class Corrected:
         results = context.results
         self.results = results
         self.plan = results.plan
-        self.speeds = [float(r) for r in results.config["speeds_rpm"]]
+        self.speeds = [float(r) for r in results.config.speeds_rpm]
 
     def designs(self, table: int) -> list[str]:
         """The designs of ``table``'s printed blocks (their runs are named after them)."""
@@ -50,7 +50,7 @@ class Corrected:
         return list(dict.fromkeys(run for runs in (plan.blocks.values() if plan else []) for run in runs.values()))
 
     def _title(self, design: str) -> str:
-        return self.results.config["design_table"].get(design, {}).get("title", design)
+        return self.results.config.design_table.get(design, {}).get("title", design)
 
     def table(self, table: int) -> Table:
         """The corrected statistics [in] of ``table``'s designs per speed, with the change against the

@@ -118,18 +118,18 @@ def section(context: ReportContext) -> Section:
     (:data:`~thesis_repro.reproduction.comparison.DEFAULT_BASELINE`), in each workflow fidelity."""
     results, baseline = context.results, DEFAULT_BASELINE
     config = results.config
-    titles = {name: design.get("title", name) for name, design in config["design_table"].items()}
-    designs = [d for d in config["designs"] if d != baseline]
+    titles = {name: design.get("title", name) for name, design in config.design_table.items()}
+    designs = [d for d in config.designs if d != baseline]
     intro = text("Each design the workflow runs against {} (the same fidelity, window and settings: the workflow's "
                  "plain runs, not the published tables' variant runs). A change is the design's statistic over "
                  "{}'s, minus 1: <em>lower</em> is less vibration, i.e. better. The same numbers as "
                  "<code>thesis-repro compare {} --baseline {}</code>. New designs are best judged in the "
                  "corrected fidelity: the thesis fidelity runs the listings' quirks, e.g. the flywheel's INTEGER "
                  "dimensions.", baseline, baseline, " ".join(designs) or "DESIGN", baseline)
-    if baseline not in config["designs"]:
+    if baseline not in config.designs:
         return Section(ANCHOR, TITLE, [intro, text("Not available: the baseline {} is not among the workflow's "
                                                    "designs (add it to <code>designs</code>).", baseline)])
     if not designs:
         return Section(ANCHOR, TITLE, [intro, text("The workflow runs no design besides {}.", baseline)])
     return Section(ANCHOR, TITLE, [intro], [_fidelity_section(results, designs, fidelity, baseline, titles)
-                                            for fidelity in config["fidelities"]])
+                                            for fidelity in config.fidelities])

@@ -67,7 +67,7 @@ class Findings:
         baselines = {}
         ablated = ablated_switches(self.config, self.settings)
         for switch, group in self.settings.ablation_switches.items():
-            thesis = self.config["fidelity_table"][self.plan.fidelity]["switches"][switch]
+            thesis = self.config.fidelity(self.plan.fidelity)["switches"][switch]
             head = [Cell(switch, css="code"), override_text(thesis), override_text(group.switches[switch])]
             if switch not in ablated:
                 rows.append([*head, ", ".join(map(str, group.tables)), ", ".join(group.runs),
@@ -242,7 +242,7 @@ class Findings:
                              "Eigenvalues of thesis_repro.frequency.linear (float64, real moments)."])]
 
     def _workflow_divergence(self) -> str:
-        diverged = [c for d in self.config["designs"] for rpm in self.config["speeds_rpm"]
+        diverged = [c for d in self.config.designs for rpm in self.config.speeds_rpm
                     for c in [self.results.plain(self.plan.fidelity, d, float(rpm))] if c.status == "diverged"]
         if not diverged:
             return "The workflow's own thesis-fidelity runs have no diverged case."
@@ -253,7 +253,7 @@ class Findings:
 
     def masses(self) -> list:
         """Total weights [lb] of the three mass sets of Table 2."""
-        table = mass_table(self.config["model"])
+        table = mass_table(self.config.model)
         return [text("Total weight by Table 2's own arithmetic {} lb; in the programs (the listing's segment mass "
                      "and crank webs) {} lb; the listing's segment with Table 2's crank webs {} lb (Table 2). The "
                      "ablation row crank_web_masses above shows what Table 2's crank webs do to the tables.",
@@ -263,7 +263,7 @@ class Findings:
     def mu(self) -> list:
         """The elastomer damping coefficient [lbf·s/in²] as the listing and the text compute it."""
         rows = []
-        for name, entry in self.config["design_table"].items():
+        for name, entry in self.config.design_table.items():
             if entry["type"] == "elastomer":
                 gpp, frequency = entry["Gpp"], entry["test_frequency"]
                 rows.append([name, f"{gpp:g}", f"{gpp / 2 * 3.14159 * frequency:.4g}",

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from thesis_repro.config.case import config_hash
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import TrackingError
 from thesis_repro.storage.layout import display_path
 from thesis_repro.storage.provenance import code_version, package_versions
@@ -57,12 +58,13 @@ class Provenance:
         return sorted({run["invocation_id"] for run in self.tracked if run.get("invocation_id") is not None})
 
 
-def workflow_config_hash(config: dict) -> str:
+def workflow_config_hash(config: Config) -> str:
     """SHA-256 of the parts of the workflow configuration that decide the results (:data:`CONFIG_KEYS`)."""
-    return config_hash({key: config[key] for key in CONFIG_KEYS})
+    document = config.to_dict()
+    return config_hash({key: document[key] for key in CONFIG_KEYS})
 
 
-def collect(config: dict, results_dir: Path, files: list[str]) -> Provenance:
+def collect(config: Config, results_dir: Path, files: list[str]) -> Provenance:
     """The footer of a report built now from ``files`` (case files relative to ``results_dir``)."""
 
     store = Store(default_db_path(results_dir))

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from markupsafe import Markup
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.report import figures
 from thesis_repro.report.build import render, report_file
 from thesis_repro.report.document import Cell, Figure, Section, Table, text
@@ -29,10 +30,10 @@ REFERENCE = "free_end"
 _CSS = {"holds": "ok", "does not hold": "fail", "not evaluable": "missing"}
 
 
-def robustness_page_file(config: dict) -> Path:
+def robustness_page_file(config: Config) -> Path:
     """Where the page goes: the study's ``report_file``, else ``robustness.html`` beside the
     report (:func:`~thesis_repro.report.build.report_file`)."""
-    named = config.get("robustness", {}).get("report_file")
+    named = (config.robustness or {}).get("report_file")
     return Path(named) if named else report_file(config).with_name("robustness.html")
 
 
@@ -146,11 +147,11 @@ def _band_figure(bands: dict, design: str, titles: dict) -> Figure:
                           "corrected physics).")
 
 
-def robustness_sections(config: dict, outcomes: dict, report_link: str) -> list[Section]:
+def robustness_sections(config: Config, outcomes: dict, report_link: str) -> list[Section]:
     """The page's sections (see the module docstring)."""
     study = outcomes["study"]
     names = [p["name"] for p in study["parameters"]]
-    titles = {name: entry.get("title", name) for name, entry in config["design_table"].items()}
+    titles = {name: entry.get("title", name) for name, entry in config.design_table.items()}
     intro = [text("{} samples (Saltelli's scheme, N = {} base samples of a scrambled Sobol' sequence, seed {}) of "
                   "{} uncertain factors; each sample's model is evaluated for every design ({}) at every speed ({} "
                   "rev/min) by the exact periodic steady state of the corrected physics, and every conclusion of "
@@ -169,7 +170,7 @@ def robustness_sections(config: dict, outcomes: dict, report_link: str) -> list[
             Section("robustness-bands", "Response bands", bands)]
 
 
-def build_robustness_page(config: dict, outcomes_file: Path | str, output: Path | str) -> Path:
+def build_robustness_page(config: Config, outcomes_file: Path | str, output: Path | str) -> Path:
     """Write the page of the outcomes in ``outcomes_file`` (``robustness.json``) to ``output``
     (atomically)."""
     outcomes = json.loads(Path(outcomes_file).read_text())

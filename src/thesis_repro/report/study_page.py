@@ -17,6 +17,7 @@ from pathlib import Path
 
 from markupsafe import Markup
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.design_grid import DesignGrid
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.report import figures
@@ -32,14 +33,14 @@ from thesis_repro.studies.design_map import GridStudy, required_grid
 _STATISTIC_NAMES = {"sum": "band sum", "max": "band max"}
 
 
-def study_page_file(config: dict) -> Path:
+def study_page_file(config: Config) -> Path:
     """Where the study page of a configuration's grid goes: ``{grid name}.html`` beside the
     report (:func:`~thesis_repro.report.build.report_file`)."""
     return report_file(config).with_name(f"{required_grid(config).name}.html")
 
 
-def _units(config: dict, grid: DesignGrid) -> dict[str, str]:
-    parameters = absorber_type(config["design_table"][grid.base]["type"]).PARAMETERS
+def _units(config: Config, grid: DesignGrid) -> dict[str, str]:
+    parameters = absorber_type(config.design(grid.base)["type"]).PARAMETERS
     return {name: parameters[name].unit for name, _ in grid.parameters}
 
 
@@ -115,14 +116,14 @@ def _fidelity_section(study: GridStudy, fidelity: str, units: dict, titles: dict
     return Section(f"study-{fidelity}", f"{fidelity.capitalize()} fidelity", blocks)
 
 
-def study_sections(config: dict, study: GridStudy, report_link: str) -> list[Section]:
+def study_sections(config: Config, study: GridStudy, report_link: str) -> list[Section]:
     """The page's sections: what the grid is, then per fidelity the best designs and the maps."""
     grid = study.grid
     units = _units(config, grid)
-    titles = {name: entry.get("title", name) for name, entry in config["design_table"].items()}
+    titles = {name: entry.get("title", name) for name, entry in config.design_table.items()}
     parameters = "; ".join(f"{name} = {', '.join(f'{v:g}' for v in values)} {units[name]}"
                            for name, values in grid.parameters)
-    speeds = config["speeds_rpm"]
+    speeds = config.speeds_rpm
     intro = [
         text("The grid {}: design {} ({}) with {} — {} designs, each run at {} speeds ({}–{} rev/min) in the "
              "{} fidelity; every grid design is compared with {} over each speed range ({}).",
@@ -140,7 +141,7 @@ def study_sections(config: dict, study: GridStudy, report_link: str) -> list[Sec
             *(_fidelity_section(study, fidelity, units, titles) for fidelity in study.fidelities)]
 
 
-def build_study_page(config: dict, study: GridStudy, results_dir: Path | str, output: Path | str) -> Path:
+def build_study_page(config: Config, study: GridStudy, results_dir: Path | str, output: Path | str) -> Path:
     """Write the study page of ``study`` (``config``'s design grid, computed by
     :func:`~thesis_repro.studies.design_map.write_grid_study` from the results in
     ``results_dir``) to ``output`` (atomically)."""
@@ -149,7 +150,7 @@ def build_study_page(config: dict, study: GridStudy, results_dir: Path | str, ou
     report = report_file(config)
     link = Path(os.path.relpath(report.resolve(), output.resolve().parent)).as_posix()
     files = [run_file(f, d, rpm) for f in study.fidelities for d in [grid.baseline, *grid.designs]
-             for rpm in config["speeds_rpm"]]
+             for rpm in config.speeds_rpm]
     provenance = collect(config, results_dir, files)
     title = f"Study {grid.name}: {grid.base} over {' × '.join(name for name, _ in grid.parameters)}"
     lead = Markup(text("Maps of the band statistics over the design grid {} and the best design of every speed "

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import ResultSet
@@ -269,21 +270,21 @@ def _in_range(rpm: float, speed_range) -> bool:
     return speed_range is None or speed_range[0] <= rpm <= speed_range[1]
 
 
-def check_request(config: dict, designs, baseline: str, fidelity: str, points, speed_range,
+def check_request(config: Config, designs, baseline: str, fidelity: str, points, speed_range,
                   source: str = "rk4") -> None:
     """Raise :class:`~thesis_repro.errors.ConfigError` naming the field and the allowed values for a
     design, baseline, fidelity, point, speed range or source the comparison cannot use."""
-    allowed = ", ".join(config["designs"])
+    allowed = ", ".join(config.designs)
     if not designs:
         raise ConfigError(f"DESIGN: name at least one design; allowed: {allowed} (config designs)")
     for design in [*designs, baseline]:
-        if design not in config["designs"]:
+        if design not in config.designs:
             field = "--baseline" if design == baseline else "DESIGN"
             raise ConfigError(f"{field}: {design!r} is not run by the workflow; allowed: {allowed} (config designs; "
                               f"add it to 'designs' in your --config and run snakemake)")
     if source not in SOURCES:
         raise ConfigError(f"--source: {source!r}; allowed: {', '.join(SOURCES)}")
-    fidelities = config["fidelities"] if source == "rk4" else [SWEEP_FIDELITY]
+    fidelities = config.fidelities if source == "rk4" else [SWEEP_FIDELITY]
     if fidelity not in fidelities:
         raise ConfigError(f"--fidelity: {fidelity!r} is not run by the workflow for source {source}; allowed: "
                           f"{', '.join(fidelities)}")
@@ -308,14 +309,14 @@ def held_design_entry(results_dir: Path | str, fidelity: str, design: str) -> tu
     return None
 
 
-def with_held_designs(config: dict, results_dir: Path | str, fidelity: str, names) -> tuple[dict, list[str]]:
+def with_held_designs(config: Config, results_dir: Path | str, fidelity: str, names) -> tuple[Config, list[str]]:
     """``config`` with each design of ``names`` it does not run but the results hold (run by
     another configuration, e.g. ``snakemake --configfile mine.yaml``) added, with the design
     entry its case files carry (:func:`held_design_entry`); and one note per design added.
     A design neither run nor held is left for :func:`check_request` to refuse."""
     added, notes = {}, []
     for name in dict.fromkeys(names):
-        if name in config["designs"]:
+        if name in config.designs:
             continue
         held = held_design_entry(results_dir, fidelity, name)
         if held is not None:
@@ -324,8 +325,7 @@ def with_held_designs(config: dict, results_dir: Path | str, fidelity: str, name
                          f"its case files ({display_path(held[1], results_dir)})")
     if not added:
         return config, notes
-    return {**config, "designs": [*config["designs"], *added],
-            "design_table": {**config["design_table"], **added}}, notes
+    return config.with_design_entries(added, select=True), notes
 
 
 def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, fidelity: str = "corrected",
@@ -338,7 +338,7 @@ def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, 
         raise ConfigError(f"no computed results in {results.results_dir / 'tables' / fidelity}: run `snakemake -j2` "
                           f"first (or pass --results DIR)")
     rows = []
-    speeds = sorted(r for r in config["speeds_rpm"] if _in_range(r, speed_range))
+    speeds = sorted(r for r in config.speeds_rpm if _in_range(r, speed_range))
     for rpm in speeds:
         reference = results.plain(fidelity, baseline, float(rpm))
         for design in designs:
@@ -376,7 +376,7 @@ def read_sweep(results_dir: Path | str, design: str) -> tuple[xr.Dataset | None,
     return dataset, ""
 
 
-def compare_sweeps(config: dict, results_dir: Path | str, designs, baseline: str = DEFAULT_BASELINE,
+def compare_sweeps(config: Config, results_dir: Path | str, designs, baseline: str = DEFAULT_BASELINE,
                    points=THESIS_POINTS, speed_range=None) -> DesignComparison:
     """Every design against ``baseline`` on the dense sweep's speed grid (corrected fidelity)."""
     check_request(config, designs, baseline, SWEEP_FIDELITY, points, speed_range, "sweep")
@@ -407,5 +407,5 @@ def compare_sweeps(config: dict, results_dir: Path | str, designs, baseline: str
                             unavailable)
 
 
-def _titles(config: dict) -> dict:
-    return {name: design.get("title", name) for name, design in config["design_table"].items()}
+def _titles(config: Config) -> dict:
+    return {name: design.get("title", name) for name, design in config.design_table.items()}

@@ -20,6 +20,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.config.configuration import Config
 from thesis_repro.reproduction.band_tables import read_peaks, read_rows
 from thesis_repro.reproduction.run_plan.plan import RunPlan
 from thesis_repro.storage.layout import design_table_paths, record_path, rpm_label, run_file
@@ -75,7 +76,7 @@ class ResultSet:
     tables for it (:func:`thesis_repro.reproduction.run_plan.build_plan`).
     """
 
-    def __init__(self, config: dict, results_dir: Path | str, plan: RunPlan):
+    def __init__(self, config: Config, results_dir: Path | str, plan: RunPlan):
         self.config = config
         self.results_dir = Path(results_dir)
         self.plan = plan
@@ -118,14 +119,14 @@ class ResultSet:
 
     def plain(self, fidelity: str, design: str, rpm: float) -> Case:
         """The workflow's own run of ``design`` at ``rpm`` [rev/min] in ``fidelity``."""
-        label = self.config["design_table"].get(design, {}).get("title", design)
-        if design not in self.config["designs"]:
+        label = self.config.design_table.get(design, {}).get("title", design)
+        if design not in self.config.designs:
             return Case(fidelity, design, rpm, "not_run", f"design {design!r} is not among the workflow's designs "
-                        f"(config designs: {', '.join(self.config['designs'])})", label=label)
-        if fidelity not in self.config["fidelities"]:
+                        f"(config designs: {', '.join(self.config.designs)})", label=label)
+        if fidelity not in self.config.fidelities:
             return Case(fidelity, design, rpm, "not_run", f"fidelity {fidelity!r} is not run by the workflow",
                         label=label)
-        speed = next((r for r in self.config["speeds_rpm"] if r == rpm), None)
+        speed = next((r for r in self.config.speeds_rpm if r == rpm), None)
         if speed is None:
             return Case(fidelity, design, rpm, "not_run", f"{rpm_label(rpm)} rev/min is not among the workflow's "
                         f"speeds_rpm", label=label)
@@ -166,7 +167,7 @@ class ResultSet:
     def case_files(self) -> list[str]:
         """Every case file named by the computed tables (relative to the results directory)."""
         files = []
-        for fidelity in self.config["fidelities"]:
-            for design in self.config["designs"]:
+        for fidelity in self.config.fidelities:
+            for design in self.config.designs:
                 files.extend(self.rows(fidelity, design) or {})
         return files

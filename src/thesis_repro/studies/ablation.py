@@ -27,6 +27,7 @@ from pathlib import Path
 
 import yaml
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import read_yaml
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.band_tables import write_tables
@@ -48,39 +49,39 @@ def override_text(value) -> str:
     return yaml.safe_dump(value, default_flow_style=True).strip().removesuffix("...").strip()
 
 
-def group_designs(config: dict, runs_document: dict, group: AblationGroup) -> list[str]:
+def group_designs(config: Config, runs_document: dict, group: AblationGroup) -> list[str]:
     """The designs of the as-run specs of ``group``'s runs (defined in the designs file)."""
     designs = []
     for run in group.runs:
         spec = runs_document["runs"][run]["as_run"]
         named = [spec.get("design")] + [change.get("design") for change in (spec.get("rpm") or {}).values()]
-        designs += [d for d in named if d and d in config["design_table"] and d not in designs]
+        designs += [d for d in named if d and d in config.design_table and d not in designs]
     return designs
 
 
-def ablation_speeds(config: dict, settings: ReportSettings) -> list:
+def ablation_speeds(config: Config, settings: ReportSettings) -> list:
     """The ablation speeds the workflow also runs (the baseline is the workflow's own runs),
     as the workflow writes them (a case's hash tells 3000 from 3000.0)."""
-    return [r for r in config["speeds_rpm"] if r in settings.ablation_speeds]
+    return [r for r in config.speeds_rpm if r in settings.ablation_speeds]
 
 
-def ablated_switches(config: dict, settings: ReportSettings, runs_file: Path | str = RUNS_FILE) -> list[str]:
+def ablated_switches(config: Config, settings: ReportSettings, runs_file: Path | str = RUNS_FILE) -> list[str]:
     """The switches whose group the workflow can ablate: the runs file's fidelity is among the
     workflow's fidelities, every design of the group's runs among its designs, and some
     ablation speed among its speeds."""
     if not ablation_speeds(config, settings):
         return []
     runs_document = read_yaml(Path(runs_file))
-    if runs_document["fidelity"] not in config["fidelities"]:
+    if runs_document["fidelity"] not in config.fidelities:
         return []
     return [switch for switch, group in settings.ablation_switches.items()
-            if set(group_designs(config, runs_document, group)) <= set(config["designs"])]
+            if set(group_designs(config, runs_document, group)) <= set(config.designs)]
 
 
-def ablation_config(config: dict, settings: ReportSettings, group: AblationGroup, runs_document: dict) -> dict:
+def ablation_config(config: Config, settings: ReportSettings, group: AblationGroup, runs_document: dict) -> Config:
     """The workflow configuration restricted to ``group``'s designs and the ablation speeds."""
-    return {**config, "designs": group_designs(config, runs_document, group),
-            "speeds_rpm": ablation_speeds(config, settings)}
+    return config.replace(designs=group_designs(config, runs_document, group),
+                          speeds_rpm=ablation_speeds(config, settings))
 
 
 def ablation_runs_document(runs_document: dict, group: AblationGroup, switch: str) -> dict:
@@ -103,7 +104,7 @@ def ablation_directory(results_dir: Path | str, switch: str) -> Path:
     return Path(results_dir) / "ablation" / switch
 
 
-def ablation_plan(config: dict, settings: ReportSettings, switch: str,
+def ablation_plan(config: Config, settings: ReportSettings, switch: str,
                   runs_file: Path | str = RUNS_FILE) -> tuple[dict, RunPlan, dict]:
     """The ablation of ``switch``: (restricted config, resolved plan, rewritten runs document).
 
@@ -119,7 +120,7 @@ def ablation_plan(config: dict, settings: ReportSettings, switch: str,
     runs_document = read_yaml(Path(runs_file))
     document = ablation_runs_document(runs_document, group, switch)
     restricted = ablation_config(config, settings, group, runs_document)
-    source = ablation_directory(config.get("results_dir", "results"), switch) / ABLATION_RUNS_FILE
+    source = ablation_directory(config.results_dir, switch) / ABLATION_RUNS_FILE
     return restricted, build_plan(restricted, source, document), document
 
 
@@ -131,7 +132,7 @@ def ablation_files_by_design(plan: RunPlan) -> dict[str, list[str]]:
     return by_design
 
 
-def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, results_dir: Path | str) -> Path:
+def write_ablation_diff(config: Config, settings: ReportSettings, switch: str, results_dir: Path | str) -> Path:
     """Tabulate the simulated cases of ``switch``'s ablation and diff them against the published
     tables: ``runs.yaml``, ``tables/…`` and ``diff.json`` under its directory; returns the diff's path."""
     restricted, plan, document = ablation_plan(config, settings, switch)
@@ -143,7 +144,7 @@ def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, res
     return write_text_atomic(diff_json(diff), root / "diff.json")
 
 
-def baseline_diff(config: dict, settings: ReportSettings, group: AblationGroup, results_dir: Path | str,
+def baseline_diff(config: Config, settings: ReportSettings, group: AblationGroup, results_dir: Path | str,
                   runs_file: Path | str = RUNS_FILE) -> Diff:
     """The diff of ``group``'s tables at the ablation speeds over the workflow's own results
     (every switch as the thesis fidelity has it)."""

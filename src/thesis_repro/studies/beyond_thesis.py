@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.config.configuration import Config
 from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_grid, critical_speeds, engine_orders
 from thesis_repro.frequency.linear import linear_model
 from thesis_repro.frequency.modal import RigidBodyModeError, modes
@@ -72,9 +73,9 @@ def resonance_evidence(campbell_data: xr.Dataset, resonance: dict) -> ResonanceE
     return ResonanceEvidence(hz, rpm, order, nearest_order, design, nearest)
 
 
-def _designs(config: dict, designs) -> list[str]:
+def _designs(config: Config, designs) -> list[str]:
     designs = list(designs)
-    unknown = [d for d in designs if d not in config["design_table"]]
+    unknown = [d for d in designs if d not in config.design_table]
     if not designs or unknown:
         raise ValueError(f"designs: need designs of the designs file; unknown: {', '.join(unknown) or 'none given'}")
     return designs
@@ -97,7 +98,7 @@ def real_shapes(shapes: np.ndarray, n_points: int) -> np.ndarray:
     return np.real(y / largest)
 
 
-def modes_dataset(config: dict, designs, rpm: float, n_modes: int) -> xr.Dataset:
+def modes_dataset(config: Config, designs, rpm: float, n_modes: int) -> xr.Dataset:
     """Lowest ``n_modes`` damped modes of each design at ``rpm`` [rev/min]: ``frequency_hz``,
     ``natural_frequency_hz`` [Hz], ``damping_ratio`` [-] (design, mode) and ``shape``
     (design, mode, point) [normalised displacement] of the chain points 1…19."""
@@ -108,7 +109,7 @@ def modes_dataset(config: dict, designs, rpm: float, n_modes: int) -> xr.Dataset
         except RigidBodyModeError as error:
             skipped.append(rigid_body_skip(design, error))
     designs = list(found_modes)
-    n_points = int(config["model"]["shaft"]["n_points"])
+    n_points = int(config.model["shaft"]["n_points"])
     values = {name: np.full((len(designs), n_modes), np.nan)
               for name in ("frequency_hz", "natural_frequency_hz", "damping_ratio")}
     shape = np.full((len(designs), n_modes, n_points), np.nan)
@@ -128,7 +129,7 @@ def modes_dataset(config: dict, designs, rpm: float, n_modes: int) -> xr.Dataset
         attrs={"rpm": float(rpm), "fidelity": LINEAR_FIDELITY, **_skipped_attrs(skipped)})
 
 
-def campbell_dataset(config: dict, designs, rpms, n_modes: int) -> xr.Dataset:
+def campbell_dataset(config: Config, designs, rpms, n_modes: int) -> xr.Dataset:
     """Campbell diagram of each design over ``rpms`` [rev/min]: ``frequency_hz``,
     ``damping_ratio`` (design, rpm, mode), the order lines ``order_frequency_hz`` (rpm,
     order), and the critical speeds along ``critical`` (design, order, mode, rpm, Hz, ζ)."""
@@ -164,7 +165,7 @@ def campbell_dataset(config: dict, designs, rpms, n_modes: int) -> xr.Dataset:
         attrs={"fidelity": LINEAR_FIDELITY, **_skipped_attrs(skipped)})
 
 
-def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
+def agreement_dataset(config: Config, results_dir, designs) -> xr.Dataset:
     """RK4 (the workflow's corrected runs, from ``results/tables/corrected``) against the
     exact steady state, for every design and workflow speed with an ``ok`` run of the same
     configuration: ``rk4_{stat}``, ``steady_{stat}`` [in] and ``relative_{stat}`` =
@@ -174,7 +175,7 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
         table_path = design_table_paths(Path(results_dir) / "tables" / LINEAR_FIDELITY, design)[0]
         table = read_rows(table_path) if table_path.is_file() else {}
         checked = []
-        for rpm in config["speeds_rpm"]:
+        for rpm in config.speeds_rpm:
             case = case_config(config, design, rpm, LINEAR_FIDELITY)  # the workflow's value: its hash
             row = table.get(run_file(LINEAR_FIDELITY, design, rpm))
             if row is not None and row["status"] == "ok" and row["config_hash"] == config_hash(case):
@@ -201,7 +202,7 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
                                               "periodic solution, same sample times", **_skipped_attrs(skipped)})
 
 
-def sweep_dataset(config: dict, design: str, rpms, max_order: float) -> xr.Dataset:
+def sweep_dataset(config: Config, design: str, rpms, max_order: float) -> xr.Dataset:
     """The dense sweep of ``design`` over ``rpms`` [rev/min]
     (:func:`thesis_repro.frequency.steady_state.sweep`), or, for a design with a rigid-body
     mode, a dataset without data whose ``skipped`` attribute says so."""
@@ -212,13 +213,14 @@ def sweep_dataset(config: dict, design: str, rpms, max_order: float) -> xr.Datas
                                  "skipped": rigid_body_skip(design, error)})
 
 
-def tuning_dataset(config: dict, design: str, bounds: dict, ranges, n_speeds: int, max_evaluations: int) -> xr.Dataset:
+def tuning_dataset(config: Config, design: str, bounds: dict, ranges, n_speeds: int,
+                   max_evaluations: int) -> xr.Dataset:
     """The tuned ``design`` for each speed range of ``ranges`` [rev/min]: ``best`` (range,
     parameter) in the parameters' units; ``objective``, ``start_objective``,
     ``baseline_objective`` (the free end) J [in]; the RK4 check at mid range: ``check_rpm``,
     ``check_steady``, ``check_rk4`` [in]; ``evaluations``."""
     names = list(bounds)
-    parameters = absorber_type(config["design_table"][design]["type"]).PARAMETERS
+    parameters = absorber_type(config.design(design)["type"]).PARAMETERS
     best, found = [], {k: [] for k in ("objective", "start_objective", "baseline_objective", "check_rpm",
                                        "check_steady", "check_rk4", "evaluations")}
     results, middles = [], []
@@ -240,13 +242,13 @@ def tuning_dataset(config: dict, design: str, bounds: dict, ranges, n_speeds: in
         {"best": (("range", "parameter"), np.array(best)),
          "lower_bound": (("parameter",), np.array([bounds[n][0] for n in names])),
          "upper_bound": (("parameter",), np.array([bounds[n][1] for n in names])),
-         "start": (("parameter",), np.array([float(config["design_table"][design][n]) for n in names])),
+         "start": (("parameter",), np.array([float(config.design(design)[n]) for n in names])),
          "unit": (("parameter",), np.array([parameters[n].unit for n in names], dtype=object)),
          **{key: (("range",), np.array(values), {"units": "in"} if key not in ("check_rpm", "evaluations")
                   else {}) for key, values in found.items()},
          "range_low": (("range",), ranges[:, 0], {"units": "rev/min"}),
          "range_high": (("range",), ranges[:, 1], {"units": "rev/min"})},
         coords={"range": np.arange(len(ranges)), "parameter": names},
-        attrs={"design": design, "design_type": config["design_table"][design]["type"],
+        attrs={"design": design, "design_type": config.design(design)["type"],
                "baseline": BASELINE_DESIGN, "n_speeds": n_speeds, "max_evaluations": max_evaluations,
                "objective": "mean over the range's speeds of the band sum at point 19 (in)"})

@@ -144,10 +144,10 @@ def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
     config = results.config
     designs = list(grid.designs)
     maps, reasons = [], {}
-    for fidelity in config["fidelities"]:
+    for fidelity in config.fidelities:
         for speed_range in grid.speed_ranges:
             comparison = compare_runs(results, designs, grid.baseline, fidelity, THESIS_POINTS, speed_range)
-            n_range = sum(1 for rpm in config["speeds_rpm"] if speed_range[0] <= rpm <= speed_range[1])
+            n_range = sum(1 for rpm in config.speeds_rpm if speed_range[0] <= rpm <= speed_range[1])
             for point in THESIS_POINTS:
                 for statistic in STATISTICS:
                     cells = []
@@ -160,7 +160,7 @@ def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
                         cells.append(MapCell(design, grid.designs[design], summary.mean_value, summary.mean_baseline,
                                              summary.n_speeds, n_range, status))
                     maps.append(RangeMap(fidelity, point, statistic, speed_range, tuple(cells)))
-    return GridStudy(grid, tuple(config["fidelities"]), tuple(maps), reasons)
+    return GridStudy(grid, tuple(config.fidelities), tuple(maps), reasons)
 
 
 def required_grid(config: dict) -> DesignGrid:

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import DivergenceError
 from thesis_repro.frequency.linear import linear_model
 from thesis_repro.frequency.modal import eigensystem
@@ -39,9 +40,9 @@ def rk4_amplification(eigenvalues, dt: float) -> np.ndarray:
     return np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)
 
 
-def elastomer_switches(config: dict) -> list[str]:
+def elastomer_switches(config: Config) -> list[str]:
     """The elastomer switches whose value differs between the thesis and corrected fidelities."""
-    thesis, corrected = (config["fidelity_table"][f]["switches"] for f in ("thesis", "corrected"))
+    thesis, corrected = (config.fidelity(f)["switches"] for f in ("thesis", "corrected"))
     return [s for s in thesis if s.startswith("elastomer_") and thesis[s] != corrected[s]]
 
 
@@ -59,7 +60,7 @@ def stability(case: dict) -> dict:
             "stable": bool(amplification[worst] <= 1.0 + 1e-12)}
 
 
-def machine_variants(config: dict, design: str, rpm: float) -> dict[str, dict]:
+def machine_variants(config: Config, design: str, rpm: float) -> dict[str, dict]:
     """Label → case: the listing's elastomer (float64, real moments), each quirk alone, corrected."""
     thesis = case_config(config, design, rpm, "thesis")
     variants = {"listing (every elastomer quirk; float64, real moments)":
@@ -72,7 +73,7 @@ def machine_variants(config: dict, design: str, rpm: float) -> dict[str, dict]:
     return variants
 
 
-def printed_run(config: dict, design: str, rpm: float) -> dict:
+def printed_run(config: Config, design: str, rpm: float) -> dict:
     """The printed program (thesis fidelity) of ``design`` at ``rpm``: where it diverges."""
     case = case_config(config, design, rpm, "thesis")
     try:
@@ -82,13 +83,13 @@ def printed_run(config: dict, design: str, rpm: float) -> dict:
     return {"rpm": rpm, "diverged": False, "status": result.status, "n_steps": result.n_steps}
 
 
-def divergence_evidence(config: dict, speeds) -> dict:
+def divergence_evidence(config: Config, speeds) -> dict:
     """Both computations (module docstring) for every elastomer design the workflow runs."""
-    designs = [name for name in config["designs"] if config["design_table"][name]["type"] == ELASTOMER_TYPE]
+    designs = [name for name in config.designs if config.design(name)["type"] == ELASTOMER_TYPE]
     evidence = {"speeds_rpm": [float(r) for r in speeds], "designs": {}}
     for design in designs:
         evidence["designs"][design] = {
-            "title": config["design_table"][design].get("title", design),
+            "title": config.design(design).get("title", design),
             "printed": [printed_run(config, design, float(rpm)) for rpm in speeds],
             "stability": {label: stability(case)
                           for label, case in machine_variants(config, design, float(speeds[0])).items()},
@@ -96,6 +97,6 @@ def divergence_evidence(config: dict, speeds) -> dict:
     return evidence
 
 
-def write_divergence_evidence(config: dict, speeds, path: Path | str) -> Path:
+def write_divergence_evidence(config: Config, speeds, path: Path | str) -> Path:
     """Compute :func:`divergence_evidence` and write it as JSON (atomically) to ``path``."""
     return write_text_atomic(json.dumps(divergence_evidence(config, speeds), indent=1) + "\n", path)

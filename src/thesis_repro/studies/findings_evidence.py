@@ -42,7 +42,7 @@ def window_artefacts(results: ResultSet, dampers: tuple[str, ...] = ("ideal_1", 
     plain runs, the listing's T_skip), and how much the window itself changes the free end
     (the plain run against the free end's as-run window). Keys: the damper designs and
     ``"window"``."""
-    speeds = [float(r) for r in results.config["speeds_rpm"]]
+    speeds = [float(r) for r in results.config.speeds_rpm]
     free = [results.plain(results.plan.fidelity, baseline, rpm) for rpm in speeds]
     found = {d: largest_change([results.plain(results.plan.fidelity, d, rpm) for rpm in speeds], free)
              for d in dampers}
@@ -52,7 +52,7 @@ def window_artefacts(results: ResultSet, dampers: tuple[str, ...] = ("ideal_1", 
 
 def spread(results: ResultSet, designs: tuple[str, ...], fidelity: str) -> Change:
     """max |a/b − 1| between any design of ``designs`` and the first, plain runs of ``fidelity``."""
-    speeds = [float(r) for r in results.config["speeds_rpm"]]
+    speeds = [float(r) for r in results.config.speeds_rpm]
     first = [results.plain(fidelity, designs[0], rpm) for rpm in speeds]
     changes = [largest_change([results.plain(fidelity, d, rpm) for rpm in speeds], first) for d in designs[1:]]
     changes = [c for c in changes if c.largest is not None]

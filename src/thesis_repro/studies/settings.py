@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import DEFAULTS_DIR, check_finite, read_document
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.registry import absorber_type
@@ -68,9 +69,9 @@ class ReportSettings:
         """Every ablated switch → its group."""
         return {switch: group for group in self.ablation_groups for switch in group.switches}
 
-    def tuned_designs(self, config: dict) -> list[str]:
+    def tuned_designs(self, config: Config) -> list[str]:
         """The tuning designs the workflow runs (the others are not tuned)."""
-        return [d for d in self.tuning_designs if d in config["designs"]]
+        return [d for d in self.tuning_designs if d in config.designs]
 
 
 def _grid(value, where: str) -> np.ndarray:
@@ -85,9 +86,9 @@ def _grid(value, where: str) -> np.ndarray:
     return first + step * np.arange(count + 1)
 
 
-def _ablation(value, where: str, config: dict, runs_document: dict) -> tuple[tuple[float, ...], tuple]:
+def _ablation(value, where: str, config: Config, runs_document: dict) -> tuple[tuple[float, ...], tuple]:
     speeds = tuple(value["speeds_rpm"])  # as written: a case's configuration hash tells 3000 from 3000.0
-    thesis = config["fidelity_table"][runs_document["fidelity"]]["switches"]
+    thesis = config.fidelity_table[runs_document["fidelity"]]["switches"]
     groups, seen = [], set()
     for name, entry in value["groups"].items():
         here = f"{where}.groups.{name}"
@@ -110,7 +111,7 @@ def _ablation(value, where: str, config: dict, runs_document: dict) -> tuple[tup
     return speeds, tuple(groups)
 
 
-def _tuning(value, where: str, config: dict) -> tuple:
+def _tuning(value, where: str, config: Config) -> tuple:
     checked_ranges = []
     for i, pair in enumerate(value["ranges_rpm"]):
         low, high = (float(v) for v in pair)
@@ -120,10 +121,10 @@ def _tuning(value, where: str, config: dict) -> tuple:
     designs = {}
     for design, bounds in value["designs"].items():
         here = f"{where}.designs.{design}"
-        if design not in config["design_table"]:
-            raise ConfigError(f"{here}: not a design of {config['sources']['designs']}; allowed: "
-                              f"{', '.join(sorted(config['design_table']))}")
-        parameters = absorber_type(config["design_table"][design]["type"]).PARAMETERS
+        if design not in config.design_table:
+            raise ConfigError(f"{here}: not a design of {list(config.sources.designs)}; allowed: "
+                              f"{', '.join(sorted(config.design_table))}")
+        parameters = absorber_type(config.design(design)["type"]).PARAMETERS
         checked = {}
         for name, pair in bounds.items():
             if name not in parameters:
@@ -138,13 +139,13 @@ def _tuning(value, where: str, config: dict) -> tuple:
     return value["n_speeds"], value["max_evaluations"], tuple(checked_ranges), designs
 
 
-def report_settings_file(config: dict) -> Path:
+def report_settings_file(config: Config) -> Path:
     """The report settings file of a workflow configuration: its ``report_settings`` (relative to
     the working directory), else the shipped :data:`REPORT_SETTINGS_FILE`."""
-    return Path(config.get("report_settings") or REPORT_SETTINGS_FILE)
+    return Path(config.report_settings or REPORT_SETTINGS_FILE)
 
 
-def load_report_settings(config: dict, path: Path | str | None = None,
+def load_report_settings(config: Config, path: Path | str | None = None,
                          runs_file: Path | str = RUNS_FILE) -> ReportSettings:
     """Read and validate the report configuration ``path`` (default: the config's
     :func:`report_settings_file`) against the loaded workflow ``config``
@@ -157,7 +158,7 @@ def load_report_settings(config: dict, path: Path | str | None = None,
     document = read_document(path, "report")  # the structure, types and ranges
     check_finite(document, source)
     runs_document = read_runs_document(runs_file)
-    if runs_document["fidelity"] not in config["fidelity_table"]:
+    if runs_document["fidelity"] not in config.fidelity_table:
         raise ConfigError(f"{runs_file}: fidelity {runs_document['fidelity']!r} is not defined")
     ablation_speeds, groups = _ablation(document["ablation"], f"{source}: ablation", config, runs_document)
     beyond = document["beyond"]

@@ -22,7 +22,7 @@ def _store_of(args: argparse.Namespace) -> Store:
         return Store(args.db)
     if os.environ.get(DB_ENV):
         return Store(os.environ[DB_ENV])
-    results = Path(load_config(args.config).get("results_dir", "results"))
+    results = Path(load_config(args.config).results_dir)
     return Store(results / DB_FILE_NAME)
 
 
@@ -100,7 +100,7 @@ def command_integrations(args: argparse.Namespace) -> int:
 
 def command_rebuild(args: argparse.Namespace) -> int:
     """``thesis-repro runs rebuild``: recreate the tracking store from the run and invocation records."""
-    results = args.results or Path(load_config(args.config).get("results_dir", "results"))
+    results = args.results or Path(load_config(args.config).results_dir)
     store, invocations, runs = rebuild(results, getattr(args, "db", None))
     print(f"rebuilt {store.path} from the records under {results}: {invocations} invocations, {runs} runs")
     return 0

@@ -10,6 +10,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 from pathlib import Path
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError, PublishedTableError
 from thesis_repro.reproduction.diff.cells import (
     COMPUTED,
@@ -97,7 +98,7 @@ class Diff:
         return rows
 
 
-def compute_diff(config: dict, results_dir: Path | str, runs_file: Path | str = RUNS_FILE,
+def compute_diff(config: Config, results_dir: Path | str, runs_file: Path | str = RUNS_FILE,
                  tolerance: float = DEFAULT_TOLERANCE, tables: list[int] | None = None,
                  plan: RunPlan | None = None) -> Diff:
     """Compare the computed tables in ``results_dir`` with the published tables.

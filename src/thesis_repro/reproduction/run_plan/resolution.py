@@ -8,6 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from thesis_repro.config.case import config_hash
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
 from thesis_repro.model.absorbers.registry import absorber_types
@@ -20,7 +21,7 @@ from thesis_repro.storage.layout import run_file
 class _Cases:
     """Validated case configurations, one validation per (design, overrides)."""
 
-    def __init__(self, config: dict, fidelity: str):
+    def __init__(self, config: Config, fidelity: str):
         self.config, self.fidelity = config, fidelity
         self._base: dict[tuple, dict] = {}
 
@@ -36,7 +37,7 @@ class _Cases:
         return {**self._base[key], "rpm": rpm}
 
 
-def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = None) -> RunPlan:
+def build_plan(config: Config, path: Path | str = RUNS_FILE, document: object = None) -> RunPlan:
     """Validate the runs file ``path`` against the loaded workflow ``config`` and resolve it.
 
     ``document`` (optional) is the parsed content to use instead of reading ``path`` (a runs
@@ -52,19 +53,19 @@ def build_plan(config: dict, path: Path | str = RUNS_FILE, document: object = No
     source = str(path)
     document = read_runs_document(path, document)
     fidelity = document["fidelity"]
-    if fidelity not in config["fidelity_table"]:
-        raise ConfigError(f"{source}: fidelity: {fidelity!r} is not defined in {config['sources']['fidelities']}; "
-                          f"allowed: {', '.join(config['fidelity_table'])}")
+    if fidelity not in config.fidelity_table:
+        raise ConfigError(f"{source}: fidelity: {fidelity!r} is not defined in {config.sources.fidelities}; "
+                          f"allowed: {', '.join(config.fidelity_table)}")
     titles, requires, parsed, tables = parse_runs(document, source)
 
-    speeds = tuple(config["speeds_rpm"])
+    speeds = tuple(config.speeds_rpm)
     plan = RunPlan(source, fidelity, speeds, titles, tables)
-    if fidelity not in config["fidelities"]:
+    if fidelity not in config.fidelities:
         plan.skipped = (f"fidelity {fidelity!r} is not run by the workflow (config fidelities: "
-                        f"{', '.join(config['fidelities'])})")
+                        f"{', '.join(config.fidelities)})")
         return plan
     cases = _Cases(config, fidelity)
-    selected = list(config["designs"])
+    selected = list(config.designs)
     plain_by_hash: dict[str, tuple[str, str]] = {}   # physics hash -> (file, config hash)
     for design in selected:
         for rpm in speeds:
@@ -114,7 +115,7 @@ def _file_of(plan: RunPlan, case: dict, variant: str, plain_by_hash: dict, varia
     return file, config_hash(plan.variants[file])
 
 
-def _resolve(config: dict, name: str, kind: str, spec: Spec, rpm: float, requires, selected, where) -> Resolution:
+def _resolve(config: Config, name: str, kind: str, spec: Spec, rpm: float, requires, selected, where) -> Resolution:
     """The status, design and overrides of one spec at one speed (no file yet)."""
     change = spec.per_rpm.get(rpm, {})
     note = str(change.get("note", "")) or spec.note
@@ -123,16 +124,16 @@ def _resolve(config: dict, name: str, kind: str, spec: Spec, rpm: float, require
         return Resolution(name, kind, rpm, "unreproducible", str(reason).strip(), note=note)
     design = change.get("design", spec.design)
     overrides = spec.overrides + tuple(change.get("set") or ())
-    designs = config["design_table"]
+    designs = config.design_table
     if design not in designs:
         if requires is None:
-            raise ConfigError(f"{where}: design {design!r} is not defined in {config['sources']['designs']}; "
+            raise ConfigError(f"{where}: design {design!r} is not defined in {list(config.sources.designs)}; "
                               f"allowed: {', '.join(sorted(designs))} (or name the absorber type the run "
                               f"needs in 'requires')")
         available = "available" if requires in absorber_types() else "not available yet"
         return Resolution(name, kind, rpm, "pending",
                           f"needs design {design!r} of absorber type {requires!r} ({available}); "
-                          f"it is not defined in {config['sources']['designs']}", design, overrides, note)
+                          f"it is not defined in {list(config.sources.designs)}", design, overrides, note)
     if requires is not None and designs[design]["type"] != requires:
         raise ConfigError(f"{where}: design {design!r} is of type {designs[design]['type']!r}, "
                           f"but the run requires {requires!r}")

@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import asdict
 
 from thesis_repro.config.case import case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.solver.window import check_window
 from thesis_repro.spectral import band_bins, window_analysis, window_statistics
@@ -30,17 +31,17 @@ def analysis_settings(case: dict) -> dict:
             "points": list(analysis["points"])}
 
 
-def _source_of(case: dict, config: dict | None, key: str) -> str:
+def _source_of(case: dict, config: Config | None, key: str) -> str:
     """Where a solver value of a case came from: the fidelities file, or a --set override."""
     if config is not None:
-        entry = config.get("fidelity_table", {}).get(case["fidelity"], {}).get("solver", {})
+        entry = config.fidelity_table.get(case["fidelity"], {}).get("solver", {})
         if entry.get(key) == case["solver"][key]:
-            return str(config.get("sources", {}).get("fidelities", "fidelities file"))
+            return config.sources.fidelities
         return f"--set {key}={case['solver'][key]!r} (case {case['design']} at {case['rpm']:g} rev/min)"
     return f"case {case['design']} at {case['rpm']:g} rev/min"
 
 
-def check_analysis_settings(case: dict, config: dict | None = None) -> None:
+def check_analysis_settings(case: dict, config: Config | None = None) -> None:
     """Reject a case whose output window cannot give the band statistics.
 
     The FFT length ``solver.n_samples`` must be a power of two, and the band (150–550 Hz)
@@ -72,7 +73,7 @@ def check_analysis_settings(case: dict, config: dict | None = None) -> None:
         raise ConfigError(f"{_source_of(case, config, 'n_samples')}: {fidelity}.solver: {error}") from None
 
 
-def check_workflow(settings: dict) -> None:
+def check_workflow(settings: Config) -> None:
     """Check every case of a workflow configuration before any job is scheduled.
 
     For each fidelity × design × speed of ``settings`` (from
@@ -81,10 +82,10 @@ def check_workflow(settings: dict) -> None:
     solver settings and the speed, not on the design) and :func:`check_analysis_settings`
     passes. Raises :class:`ConfigError` naming the file, the entry and the field.
     """
-    fidelities_file = settings.get("sources", {}).get("fidelities", "fidelities file")
-    for fidelity in settings["fidelities"]:
-        for rpm in settings["speeds_rpm"]:
-            for index, design in enumerate(settings["designs"]):
+    fidelities_file = settings.sources.fidelities
+    for fidelity in settings.fidelities:
+        for rpm in settings.speeds_rpm:
+            for index, design in enumerate(settings.designs):
                 case = case_config(settings, design, rpm, fidelity)
                 check_analysis_settings(case, settings)
                 if index == 0:

@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import TrackingError
 from thesis_repro.storage.tracking.analysis import case_metrics
 from thesis_repro.storage.tracking.records import load_records, write_invocation_record
@@ -105,15 +106,15 @@ def environment_store() -> Store | None:
 _HEAD: dict = {}
 
 
-def workflow_started(settings: dict, log_path: str | None = None, results_dir: Path | str | None = None) -> int:
+def workflow_started(settings: Config, log_path: str | None = None, results_dir: Path | str | None = None) -> int:
     """Record a workflow invocation (Snakemake ``onstart``, on the head node) in
     ``{results_dir}/tracking.sqlite`` and in its invocation record, and export its id to the
     jobs (``THESIS_REPRO_INVOCATION_ID``); the jobs record their runs in their run records.
     ``results_dir`` is where the head node sees the results (default: the configuration's
     ``results_dir``; under a file-system storage plugin, below its prefix)."""
-    results_dir = Path(results_dir or settings.get("results_dir", "results")).resolve()
+    results_dir = Path(results_dir or settings.results_dir).resolve()
     store = Store(default_db_path(results_dir))
-    invocation = store.start_invocation(sys.argv, Path.cwd(), settings, log_path=log_path)
+    invocation = store.start_invocation(sys.argv, Path.cwd(), settings.to_dict(), log_path=log_path)
     write_invocation_record(store, results_dir, invocation)
     os.environ[INVOCATION_ENV] = str(invocation)
     _HEAD.update(store=Store(store.path, invocation), results_dir=results_dir)

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import run_cases
 from thesis_repro.reproduction.published import load_published
@@ -16,7 +17,7 @@ from thesis_repro.storage.layout import run_file
 from thesis_repro.studies.forensics.space import Candidate, SearchSpace, forensics_directory
 
 
-def candidate_case(config: dict, fidelity: str, candidate: Candidate, rpm) -> dict:
+def candidate_case(config: Config, fidelity: str, candidate: Candidate, rpm) -> dict:
     """The effective case configuration of ``candidate`` at ``rpm`` (rev/min)."""
     return apply_overrides(case_config(config, candidate.design, rpm, fidelity), list(candidate.overrides))
 
@@ -41,7 +42,7 @@ def block_cells(plan: RunPlan, block: str, speeds) -> list:
     return cells
 
 
-def _baselines(config: dict, plan: RunPlan, space: SearchSpace) -> dict[str, dict]:
+def _baselines(config: Config, plan: RunPlan, space: SearchSpace) -> dict[str, dict]:
     """Case files (relative paths of the workflow's plan) and configurations of the other runs
     that the block's cells need (the baselines of peak increases)."""
     needed: dict[str, dict] = {}
@@ -63,7 +64,7 @@ def _baselines(config: dict, plan: RunPlan, space: SearchSpace) -> dict[str, dic
     return needed
 
 
-def forensic_cases(config: dict, spaces: list[SearchSpace], plan: RunPlan | None = None) -> dict[str, dict]:
+def forensic_cases(config: Config, spaces: list[SearchSpace], plan: RunPlan | None = None) -> dict[str, dict]:
     """Every case of the search: ``{path relative to {results}/forensics: case configuration}``,
     candidates (identical ones of two spaces once) and baselines, in job order."""
     plan = plan or build_plan(config)
@@ -108,7 +109,7 @@ def case_jobs(spaces: list[SearchSpace], fidelity: str = "thesis", extra: list[s
     return jobs
 
 
-def cases_of_files(config: dict, spaces: list[SearchSpace], paths: list[str]) -> list[dict]:
+def cases_of_files(config: Config, spaces: list[SearchSpace], paths: list[str]) -> list[dict]:
     """The validated case configurations of the case files ``paths`` (relative to
     ``{results}/forensics``); ConfigError naming the file for an unknown file or a window that
     cannot fill."""
@@ -132,7 +133,7 @@ def cases_of_files(config: dict, spaces: list[SearchSpace], paths: list[str]) ->
     return cases
 
 
-def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Path | str, paths: list[str],
+def run_forensic_cases(config: Config, spaces: list[SearchSpace], results_dir: Path | str, paths: list[str],
                        store=None) -> list[Path]:
     """Validate the cases ``paths`` (:func:`cases_of_files`), then simulate them through
     :func:`thesis_repro.execution.run_cases` with run records."""
@@ -141,7 +142,7 @@ def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Pat
     return run_cases(cases, [root / p for p in paths], store=store, records=True)
 
 
-def baseline_files(config: dict, spaces: list[SearchSpace]) -> list[str]:
+def baseline_files(config: Config, spaces: list[SearchSpace]) -> list[str]:
     """The baseline case files of the search (relative to ``{results}/forensics``)."""
     plan = build_plan(config)
     files: dict[str, None] = {}

@@ -10,6 +10,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from thesis_repro.config.case import case_config, override_keys
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.loader import read_document
 from thesis_repro.errors import ConfigError
 from thesis_repro.studies.forensics.space import CASES_PER_JOB, FORENSICS_DIR, WINDOW_KEYS, Candidate, SearchSpace
@@ -48,7 +49,7 @@ def _check_key(key, where: str, allowed: set) -> None:
         raise ConfigError(f"{where}: {key!r} is not an override of the design; allowed: {', '.join(sorted(allowed))}")
 
 
-def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: dict | None = None) -> SearchSpace:
+def load_space(path: Path | str, config: Config, fidelity: str, published_speeds: dict | None = None) -> SearchSpace:
     """Read and validate one search space file against the workflow ``config``.
 
     Every error names the file and the field: unknown fields, an unknown block (not a run of the
@@ -62,16 +63,16 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
         raise ConfigError(f"{source}: block: {block!r} is not a run of the runs file; allowed: "
                           f"{', '.join(sorted(published_speeds))}")
     design = document["design"]
-    if design not in config["design_table"]:
-        raise ConfigError(f"{source}: design: {design!r} is not defined in {config['sources']['designs']}; "
-                          f"allowed: {', '.join(sorted(config['design_table']))}")
+    if design not in config.design_table:
+        raise ConfigError(f"{source}: design: {design!r} is not defined in {list(config.sources.designs)}; "
+                          f"allowed: {', '.join(sorted(config.design_table))}")
     speeds = document["speeds_rpm"]
     resolved = []
     for rpm in speeds:
-        speed = next((r for r in config["speeds_rpm"] if r == rpm), None)
+        speed = next((r for r in config.speeds_rpm if r == rpm), None)
         if speed is None:
             raise ConfigError(f"{source}: speeds_rpm: {rpm!r} is not among the workflow's speeds_rpm "
-                              f"({', '.join(map(str, config['speeds_rpm']))})")
+                              f"({', '.join(map(str, config.speeds_rpm))})")
         resolved.append(speed)
     per_job = int(document.get("cases_per_job", CASES_PER_JOB))
     entries = document["candidates"]
@@ -101,12 +102,13 @@ def load_space(path: Path | str, config: dict, fidelity: str, published_speeds: 
                        tuple(candidates), per_job)
 
 
-def spaces_directory(config: dict) -> Path:
+def spaces_directory(config: Config) -> Path:
     """The directory of the search spaces: the workflow's ``forensics_spaces`` or :data:`FORENSICS_DIR`."""
-    return Path(config.get("forensics_spaces") or FORENSICS_DIR)
+    return Path(config.forensics_spaces or FORENSICS_DIR)
 
 
-def load_spaces(config: dict, directory: Path | str | None = None, runs: list[str] | None = None) -> list[SearchSpace]:
+def load_spaces(config: Config, directory: Path | str | None = None,
+                runs: list[str] | None = None) -> list[SearchSpace]:
     """Every search space of ``directory`` (``*.yaml``, by file name; default
     :func:`spaces_directory`), validated.
 
@@ -116,7 +118,7 @@ def load_spaces(config: dict, directory: Path | str | None = None, runs: list[st
     directory = Path(directory) if directory is not None else spaces_directory(config)
     if not directory.is_dir():
         raise ConfigError(f"{directory}: no such directory of forensic search spaces")
-    fidelity = "thesis" if "thesis" in config["fidelities"] else config["fidelities"][0]
+    fidelity = "thesis" if "thesis" in config.fidelities else config.fidelities[0]
     known = dict.fromkeys(runs) if runs is not None else None
     spaces: list[SearchSpace] = []
     for path in sorted(directory.glob("*.yaml")):

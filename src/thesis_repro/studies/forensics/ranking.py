@@ -14,6 +14,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from thesis_repro.config.case import config_hash
+from thesis_repro.config.configuration import Config
 from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff.cells import COMPUTED, DEFAULT_TOLERANCE, EXEMPT_FLAGS, compare_cells
 from thesis_repro.reproduction.results import ResultSet
@@ -87,7 +88,7 @@ def output_files(spaces: list[SearchSpace]) -> list[str]:
     return ["summary.json", *(f"{s.block}{suffix}" for s in spaces for suffix in (".csv", ".best.csv"))]
 
 
-def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path | str,
+def write_forensics(config: Config, spaces: list[SearchSpace], results_dir: Path | str,
                     tolerance: float = DEFAULT_TOLERANCE) -> Path:
     """Tabulate every simulated case of the search and rank each space's candidates by their
     distance to the block's published cells (see the module docstring). Cases without a run

@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.robustness import RobustnessStudy, nominal_value
 from thesis_repro.frequency.modal import RigidBodyModeError
 from thesis_repro.frequency.steady_state import steady_state, sweep
@@ -49,24 +50,23 @@ def sample_overrides(study: RobustnessStudy, factors, case: dict, absorber: bool
             if bool(parameter.types) == absorber and parameter.applies_to(kind) for path in parameter.paths]
 
 
-def perturbed_model(config: dict, study: RobustnessStudy, factors) -> dict:
+def perturbed_model(config: Config, study: RobustnessStudy, factors) -> Config:
     """``config`` with the model of the sample ``factors`` (its model parameters applied to the
     case of the study's first design, which re-validates the model)."""
     case = case_config(config, study.designs[0], study.speeds_rpm[0], study.fidelity)
-    return {**config, "model": apply_overrides(case, sample_overrides(study, factors, case, absorber=False))["model"]}
+    return config.with_model(apply_overrides(case, sample_overrides(study, factors, case, absorber=False))["model"])
 
 
-def perturbed_config(model_config: dict, study: RobustnessStudy, factors, design: str) -> dict:
+def perturbed_config(model_config: Config, study: RobustnessStudy, factors, design: str) -> Config:
     """``model_config`` (:func:`perturbed_model`) with ``design``'s entry of the sample ``factors``."""
     case = case_config(model_config, design, study.speeds_rpm[0], study.fidelity)
     overrides = sample_overrides(study, factors, case, absorber=True)
     if not overrides:
         return model_config
-    return {**model_config,
-            "design_table": {**model_config["design_table"], design: apply_overrides(case, overrides)["absorber"]}}
+    return model_config.with_design_entries({design: apply_overrides(case, overrides)["absorber"]})
 
 
-def nominal_values(config: dict, study: RobustnessStudy) -> dict[str, float]:
+def nominal_values(config: Config, study: RobustnessStudy) -> dict[str, float]:
     """The nominal value (in its unit) of each parameter that has one: a single model path."""
     case = case_config(config, study.designs[0], study.speeds_rpm[0], study.fidelity)
     return {p.name: nominal_value(case, p.paths[0]) for p in study.parameters if not p.types and len(p.paths) == 1}
@@ -83,7 +83,7 @@ class SampleResult:
     verdicts: tuple[Verdict, ...]
 
 
-def steady_source(model_config: dict, study: RobustnessStudy, factors, statistics: np.ndarray,
+def steady_source(model_config: Config, study: RobustnessStudy, factors, statistics: np.ndarray,
                   skipped: dict) -> Source:
     """The conclusions' :class:`~thesis_repro.studies.conclusions.Source` of one sample: the
     band statistics ``statistics`` of its designs, and the steady-state displacement [in] and
@@ -116,7 +116,7 @@ def steady_source(model_config: dict, study: RobustnessStudy, factors, statistic
     return Source("steady state of the sample", case, peaks, signal)
 
 
-def evaluate_sample(config: dict, study: RobustnessStudy, factors) -> SampleResult:
+def evaluate_sample(config: Config, study: RobustnessStudy, factors) -> SampleResult:
     """Band statistics of every design × speed of the study and the verdicts of every
     conclusion, for the model of the sample ``factors``."""
     statistics = np.full((len(study.designs), len(study.speeds_rpm), len(THESIS_POINTS), len(STATISTICS)), np.nan)
@@ -162,7 +162,7 @@ def evaluation_dataset(study: RobustnessStudy, rows, factors, results: list[Samp
         attrs={"fidelity": study.fidelity, **({"skipped": "; ".join(skipped)} if skipped else {})})
 
 
-def evaluate_job(config: dict, study: RobustnessStudy, job: int) -> xr.Dataset:
+def evaluate_job(config: Config, study: RobustnessStudy, job: int) -> xr.Dataset:
     """The evaluation file of job ``job`` of ``study.jobs``: its share of the sample rows (and,
     in job 0, the nominal model as row −1)."""
     rows = list(chunk_rows(study.n_samples, study.jobs, job))

@@ -24,6 +24,7 @@ import numpy as np
 import xarray as xr
 
 from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.robustness import RobustnessStudy
 from thesis_repro.frequency.steady_state import steady_state
 from thesis_repro.solver.simulate import simulate_many
@@ -44,7 +45,7 @@ def checked_cases(study: RobustnessStudy) -> list[tuple[int, str, float]]:
     return [(row, *pairs[int(k)]) for row in rows for k in sorted(rng.choice(len(pairs), per_sample, replace=False))]
 
 
-def rk4_dataset(config: dict, study: RobustnessStudy, factors: np.ndarray,
+def rk4_dataset(config: Config, study: RobustnessStudy, factors: np.ndarray,
                 cases: list[tuple[int, str, float]]) -> xr.Dataset:
     """RK4 band statistics [in] (case, point, statistic) of ``cases`` (:func:`checked_cases`),
     ``factors`` the study's factor rows; with the run ``status`` of each (``ok``, ``diverged``,
