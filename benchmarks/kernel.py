@@ -41,7 +41,7 @@ def short_case(config, design, rpm, fidelity, steps, tag=0):
     ``tag`` changes the amplitude limit by a harmless amount so that equal cases stay
     separate lanes (identical cases would share one lane)."""
     case = copy.deepcopy(case_config(config, design, rpm, fidelity))
-    solver = case["solver"]
+    solver = case.solver
     solver.update(window="after_skip", t_skip=-1.0, revolutions=1e6,
                   n_samples=steps // solver["sample_every"], amplitude_limit=1.0 + 1e-3 * tag)
     return case

@@ -7,11 +7,10 @@ import time
 from pathlib import Path
 from typing import NamedTuple
 
-from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.case import Case, apply_overrides, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import DivergenceError, WindowIncompleteError
 from thesis_repro.solver.batch import COMPILE_SECONDS
-from thesis_repro.solver.inputs import trajectory_key
 from thesis_repro.solver.simulate import divergence_error, simulate_many
 from thesis_repro.solver.window import check_window
 from thesis_repro.storage.layout import record_path, rpm_label
@@ -40,7 +39,7 @@ def prepare_cases(config: Config, design: str, fidelity: str, speeds, overrides=
     return cases
 
 
-def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records: bool = False,
+def run_cases(cases: list[Case], outputs: list[Path | str], store=None, records: bool = False,
               allow_incomplete: bool = False, batches=None, summarise=None) -> list[Path]:
     """Simulate the cases of one job together (:func:`thesis_repro.solver.simulate.simulate_many`:
     lane batches, one trajectory for cases that differ only in their window) and write each one
@@ -85,7 +84,7 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
     integrating = time.perf_counter() - start - compile_s
     lane_steps: dict[str, int] = {}  # RK4 steps of each trajectory (its longest window)
     for case, result in zip(cases, results, strict=True):
-        key = trajectory_key(case)
+        key = case.trajectory_key
         lane_steps[key] = max(lane_steps.get(key, 0), result.n_steps)
     case_steps = sum(lane_steps.values())
     logger.info("integrated %d case(s), %d trajectories, %d case-steps (%.3f us per case-step) in %.1f s "
@@ -94,14 +93,14 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
     written = []
     noted: set[tuple[str, str, str]] = set()  # each design change is said once per call
     for index, (case, output, result) in enumerate(zip(cases, outputs, results, strict=True), start=1):
-        label = f"[{index}/{len(cases)}] {case['design']} {rpm_label(case['rpm'])} rev/min ({case['fidelity']})"
+        label = f"[{index}/{len(cases)}] {case.design} {rpm_label(case.rpm)} rev/min ({case.fidelity})"
         try:
             with track(store, case, output) as run:
                 if result.status == "diverged":
                     raise divergence_error(case, result)
                 if result.status != "ok" and not allow_incomplete:
                     raise WindowIncompleteError(
-                        f"{label}: the run ended with {len(result.step)} of {case['solver']['n_samples']} samples "
+                        f"{label}: the run ended with {len(result.step)} of {case.solver['n_samples']} samples "
                         f"of its output window ({result.status}); nothing written")
                 dataset = result_dataset(result, case, allow_incomplete=allow_incomplete)
                 summary = summarise(index - 1, dataset) if records and summarise else {}
@@ -115,19 +114,19 @@ def run_cases(cases: list[dict], outputs: list[Path | str], store=None, records:
             write_atomic(dataset, output)
             summary = summarise(index - 1, dataset) if summarise else {}
             write_run_record(record_path(output), case, "diverged", netcdf=Path(output).name, error=str(error),
-                             step=error.step, time_s=error.time_s, t_skip=case["solver"]["t_skip"],
+                             step=error.step, time_s=error.time_s, t_skip=case.solver["t_skip"],
                              tracking=run.record(), **summary)
             logger.warning("%s: DIVERGED: %s; status-only case file written", label, error)
             written.append(Path(output))
             continue
         for note in result.notes:
-            if (case["design"], case["fidelity"], note) not in noted:
-                noted.add((case["design"], case["fidelity"], note))
-                logger.warning("note: design %s (%s fidelity) does not run as designed: %s", case["design"],
-                               case["fidelity"], note)
+            if (case.design, case.fidelity, note) not in noted:
+                noted.add((case.design, case.fidelity, note))
+                logger.warning("note: design %s (%s fidelity) does not run as designed: %s", case.design,
+                               case.fidelity, note)
         if records:
             write_run_record(record_path(output), case, result.status, netcdf=Path(output).name,
-                             n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case["solver"]["t_skip"],
+                             n_steps=result.n_steps, us_per_step=result.us_per_step, t_skip=case.solver["t_skip"],
                              tracking=run.record(), **summary)
         logger.info("%s: %d steps, kernel %.1f s (%.3f us/step) -> %s%s", label, result.n_steps, result.wall_time_s,
                     result.us_per_step, output,
@@ -145,7 +144,7 @@ class IntegrationCount(NamedTuple):
 
     ``runs``: the runs whose trajectory was integrated (:data:`INTEGRATED_STATUSES`);
     ``trajectories``: their distinct trajectories (cases that differ only in their output window
-    share one: :func:`~thesis_repro.solver.inputs.trajectory_key`); ``integrations``: distinct
+    share one: :attr:`~thesis_repro.config.case.Case.trajectory_key`); ``integrations``: distinct
     (trajectory, job) pairs — a job integrates each of its trajectories once
     (:func:`thesis_repro.solver.batch.plan`), so a trajectory run by two jobs was integrated
     twice; ``repeated``: one line per such trajectory (its runs' output paths).
@@ -165,7 +164,7 @@ def count_integrations(runs: list[dict]) -> IntegrationCount:
     paths_of: dict[str, list[str]] = {}
     integrated = [run for run in runs if run["status"] in INTEGRATED_STATUSES]
     for run in integrated:
-        key = trajectory_key(run["parameters"])
+        key = Case.from_dict(run["parameters"]).trajectory_key
         jobs_of.setdefault(key, set()).add((run["invocation_id"], run["hostname"], run["pid"], run["slurm_job_id"]))
         paths_of.setdefault(key, []).append(str(run["output_path"]))
     repeated = tuple(f"{len(jobs_of[key])} jobs: {', '.join(sorted(paths_of[key]))}"

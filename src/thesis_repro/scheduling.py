@@ -34,7 +34,7 @@ import re
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from thesis_repro.config.case import config_hash
+from thesis_repro.config.case import Case
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
@@ -61,7 +61,7 @@ class WorkflowCases(NamedTuple):
 
     run_plan: RunPlan
     ablation_plans: dict[str, RunPlan]
-    cases: dict[str, dict]
+    cases: dict[str, Case]
 
     def ablation_files(self, switch: str) -> list[str]:
         """The case files of ``switch``'s ablation (relative to the results directory)."""
@@ -109,11 +109,11 @@ def workflow_cases(config: Config, settings: ReportSettings) -> WorkflowCases:
     """Every case the workflow simulates for ``config`` (:func:`thesis_repro.config.loader.load_workflow_config`)
     and the report ``settings`` (:func:`thesis_repro.studies.settings.load_report_settings`), each
     validated (output window, analysis settings) before anything runs."""
-    cases: dict[str, dict] = {}
+    cases: dict[str, Case] = {}
     for fidelity in config.fidelities:
         for design in config.designs:
             for case in prepare_cases(config, design, fidelity, config.speeds_rpm):
-                cases[run_file(fidelity, design, case["rpm"])] = case
+                cases[run_file(fidelity, design, case.rpm)] = case
     run_plan = build_plan(config)
     cases.update(run_plan.variants)
     ablation_plans = {}
@@ -130,7 +130,7 @@ def max_cases_per_job(config: Config) -> int:
     return int(config.max_cases_per_job or DEFAULT_MAX_CASES_PER_JOB)
 
 
-def case_steps(case: dict) -> int:
+def case_steps(case: Case) -> int:
     """An upper bound of the RK4 steps of ``case`` (the last step its output window may need)."""
     return window_steps(case)[1]
 
@@ -148,12 +148,12 @@ def parallel_jobs(workflow) -> int:
     return int(min(cores, 64)) if isinstance(cores, int) and cores > 0 else 2
 
 
-def expected_steps(case: dict) -> int:
+def expected_steps(case: Case) -> int:
     """The RK4 steps ``case`` is expected to run (for balancing, not a bound): to its run end
     T9 (window ``before_end``), or until its window's last sample after ``t_skip``
     (``after_skip``: the listing's time drifts little), whichever is first."""
     _, last = window_steps(case)
-    solver = case["solver"]
+    solver = case.solver
     if solver["window"] == "before_end":
         return last
     end = run_end_time(case) / solver["dt"]
@@ -161,7 +161,7 @@ def expected_steps(case: dict) -> int:
     return int(min(end, sampled)) + 1
 
 
-def case_batches(cases: dict[str, dict], max_cases: int, cores: int = 2) -> list[CaseBatch]:
+def case_batches(cases: dict[str, Case], max_cases: int, cores: int = 2) -> list[CaseBatch]:
     """The simulation jobs of ``cases`` (case file → configuration) for ``cores`` parallel jobs
     (Snakemake's ``-j``), each at most about ``max_cases`` cases (see the module docstring)."""
     if max_cases < 1:
@@ -183,7 +183,7 @@ def case_batches(cases: dict[str, dict], max_cases: int, cores: int = 2) -> list
     jobs = []
     for key, members in families.items():
         family_files = sorted(f for item in members for f in batch_files(item))
-        listing = "\n".join(f"{f} {config_hash(cases[f])}" for f in family_files)
+        listing = "\n".join(f"{f} {cases[f].config_hash}" for f in family_files)
         fingerprint = hashlib.sha256(listing.encode()).hexdigest()
         wanted = max(round(2 * max(cores, 1) * work[key] / total), math.ceil(len(family_files) / max_cases), 1)
         parts: list[list] = [[] for _ in range(min(wanted, len(members)))]
@@ -193,7 +193,7 @@ def case_batches(cases: dict[str, dict], max_cases: int, cores: int = 2) -> list
             parts[part].append(item)
             loads[part] += batch_cost(item)
         spec = members[0].spec
-        fidelities = sorted({cases[f]["fidelity"] for f in family_files})
+        fidelities = sorted({cases[f].fidelity for f in family_files})
         fidelity = fidelities[0] if len(fidelities) == 1 else "mixed"
         kind = f"{'f32' if spec.float32 else 'f64'}{'int' if spec.integer_moments else ''}_{spec.n_points}p"
         for index, part in enumerate(parts):

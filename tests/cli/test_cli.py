@@ -82,7 +82,7 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch, make_case):
     from thesis_repro.solver.simulate import simulate
 
     case = make_case("free_end", 6000, "thesis")
-    case["solver"]["n_samples"] = 8
+    case.solver["n_samples"] = 8
     dataset = result_dataset(simulate(case), case)
 
     def broken(self, path, **kwargs):

@@ -95,7 +95,7 @@ def assert_accepted_or_rejected(code: int, err: str, recorder: Recorder, names: 
         for case in cases:
             validate_case(case)
             check_window(case)
-            assert math.isfinite(case["rpm"]) and case["rpm"] > 0
+            assert math.isfinite(case.rpm) and case.rpm > 0
         return
     assert code == EXIT_CONFIG, err
     assert recorder.calls == [], "a rejected input reached the simulation"

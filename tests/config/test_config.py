@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from thesis_repro.config.case import apply_overrides, case_config, config_hash
+from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.config.loader import DEFAULT_CONFIG, load_config, load_workflow_config, merge_config, read_yaml
 from thesis_repro.errors import ConfigError
 
@@ -101,13 +101,13 @@ def test_bad_fidelity(config_dir, change, fragments):
 def test_overrides_short_names_and_paths(project_config):
     case = case_config(project_config, "ideal_10", 3000, "thesis")
     changed = apply_overrides(case, ["bdamp=30", "t_skip=0.9", "float32=false", "model.bearings.stiffness=2e6"])
-    assert changed["absorber"]["bdamp"] == 30
-    assert changed["solver"]["t_skip"] == 0.9
-    assert changed["switches"]["float32"] is False
-    assert changed["model"]["bearings"]["stiffness"] == 2e6
-    assert case["absorber"]["bdamp"] == 10.0  # the input is not modified
-    assert config_hash(changed) != config_hash(case)
-    assert config_hash(apply_overrides(case, [])) == config_hash(case)
+    assert changed.absorber["bdamp"] == 30
+    assert changed.solver["t_skip"] == 0.9
+    assert changed.switches["float32"] is False
+    assert changed.model["bearings"]["stiffness"] == 2e6
+    assert case.absorber["bdamp"] == 10.0  # the input is not modified
+    assert changed.config_hash != case.config_hash
+    assert apply_overrides(case, []).config_hash == case.config_hash
 
 
 @pytest.mark.parametrize("assignment, fragments", [

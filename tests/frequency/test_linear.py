@@ -45,12 +45,12 @@ def kernel_step(inputs, q, u):
     couplings = inputs.coupling_rows
     count = kernel.coefficient_count(inputs.n_points, inputs.n_dof, len(couplings))
     spec = kernel.Spec(float32=inputs.dtype == np.float32, lanes=1, n_points=inputs.n_points, n_dof=inputs.n_dof,
-                       integer_moments=bool(inputs.case["switches"]["integer_moments"]), division="exact",
+                       integer_moments=bool(inputs.case.switches["integer_moments"]), division="exact",
                        shared_force=True, piston_points=tuple(int(p) for p in inputs.piston_points),
                        couplings=couplings, slots=(("l",),) * count)  # as a batch of one: every value per lane
     buffer = kernel.new_buffer(spec)
     kernel.fill_lane(spec, buffer, 0, lane_slots(inputs, inputs.n_dof, couplings), q, u)
-    solver = inputs.case["solver"]
+    solver = inputs.case.solver
     settings = kernel.Settings(solver["dt"], 0.5, 2.0, 6.0, solver["t_start"], 60.0, solver["dt"], solver["t_start"],
                                False, False, 1, 0)
     no_force = inputs.force_params._replace(max_torque=0.0, small_force=0.0)
@@ -82,7 +82,7 @@ def step_mismatch(inputs, model, rng):
     worst = 0.0
     for q0, u0 in states:
         qk, uk = kernel_step(inputs, q0, u0)
-        ql, ul = linear_step(model, q0, u0, inputs.case["solver"]["dt"])
+        ql, ul = linear_step(model, q0, u0, inputs.case.solver["dt"])
         for kernel_value, linear_value, start in ((qk, ql, q0), (uk, ul, u0)):
             increment = linear_value - start
             worst = max(worst, np.max(np.abs((kernel_value - start) - increment)) / np.max(np.abs(increment)))
@@ -181,7 +181,7 @@ def test_thesis_fidelity_is_refused_naming_the_switch(make_case):
     with pytest.raises(ValueError, match="integer_moments"):
         linear_model(make_case("free_end", 3000, "thesis"))
     case = make_case("free_end", 3000, "corrected")
-    case["switches"]["float32"] = True
+    case.switches["float32"] = True
     with pytest.raises(ValueError, match="float32"):
         linear_model(case)
 
@@ -226,7 +226,8 @@ def test_a_family_that_is_not_the_model_is_not_taken(make_case, monkeypatch):
     off = dataclasses.replace(family, coefficients=np.nextafter(family.coefficients, np.inf))
     assert check_speed_family(family, case, 6000.0)
     assert not check_speed_family(off, case, 6000.0)
-    assert not check_speed_family(family, {**case, "absorber": {**case["absorber"], "viscous": 1e-4}}, 6000.0)
+    other = dataclasses.replace(case, absorber={**case.absorber, "viscous": 1e-4})
+    assert not check_speed_family(family, other, 6000.0)
     exact = thesis_repro.frequency.linear.centrifugal_speed_squared
     monkeypatch.setattr(thesis_repro.frequency.linear, "centrifugal_speed_squared",
                         lambda rpm: exact(rpm) * (1 + 1e-15))

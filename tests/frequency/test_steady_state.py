@@ -87,7 +87,7 @@ def test_rk4_run_agrees_with_the_frequency_domain(make_case, design, rpm, revolu
     1e-5 of its start at the window (free_end at 5000 rpm after 150 revolutions would only
     reach 7e-3, hence 300)."""
     case = make_case(design, rpm, "corrected")
-    case["solver"]["revolutions"] = revolutions
+    case.solver["revolutions"] = revolutions
     model = linear_model(case)
     assert modes(model).decay_factor(window_times(case)[0]) < 1e-5
     expected = steady_state(case).statistics()
@@ -101,7 +101,7 @@ def test_rk4_converges_to_the_frequency_domain_at_first_order(make_case):
     gaps = []
     for dt, every in ((1e-6, 200), (0.5e-6, 400)):
         case = make_case("ideal_100", 3010, "corrected")
-        case["solver"].update(dt=dt, sample_every=every)
+        case.solver.update(dt=dt, sample_every=every)
         gaps.append(relative_gap(rk4_statistics(simulate(case)), steady_state(case).statistics()))
     assert gaps[1] < 0.65 * gaps[0]
 

@@ -18,7 +18,7 @@ def uniform_beam_case(make_case, *, end_stiffness=1e9, damping_ratio=0.0, static
     The run length is set through ``revolutions`` at 6000 rev/min (1 rev = 0.01 s).
     """
     case = make_case("free_end", 6000, "corrected")
-    model = case["model"]
+    model = case.model
     model["crank_web_masses"] = {"code": [], "table2": []}
     model["piston_mass_addition"] = {"points": [], "mass": 0.0}
     model["crank_web_inertia"] = []
@@ -26,8 +26,8 @@ def uniform_beam_case(make_case, *, end_stiffness=1e9, damping_ratio=0.0, static
     model["shaft"]["damping_ratio"] = damping_ratio
     model["excitation"]["firing"]["none"] = []
     model["static_loads"] = [] if static_force is None else [{"point": 10, "force": static_force}]
-    case["switches"]["firing"] = "none"
-    solver = case["solver"]
+    case.switches["firing"] = "none"
+    solver = case.solver
     solver.update(dt=dt, sample_every=sample_every, revolutions=duration / 0.01)
     solver["n_samples"] = int(round(duration / (dt * sample_every)))
     return case

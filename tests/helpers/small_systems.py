@@ -27,7 +27,7 @@ def short_chain_case(make_case, design="free_end", *, n_points=1, rpm=6000, bear
     piston force on ``force_point`` (numbered from 1); ``mass`` [lbf·s²/in] replaces the mass
     of point 1 when given. The run ends after ``revolutions`` at ``rpm`` [rev/min]."""
     case = make_case(design, rpm, "corrected")
-    model = case["model"]
+    model = case.model
     model["shaft"]["n_points"] = n_points
     model["shaft"]["damping_ratio"] = damping_ratio
     webs = [] if mass is None else [{"points": [1], "mass": mass}]
@@ -40,8 +40,8 @@ def short_chain_case(make_case, design="free_end", *, n_points=1, rpm=6000, bear
     excitation["breakpoints_deg"] = [0, 0, 0, 720, 720, 720, 720, 720]
     excitation["cosine_offset"] = 0.0
     excitation["firing"]["single"] = [{"point": force_point, "phase": 0.0}]
-    case["switches"]["firing"] = "single"
-    case["solver"].update(revolutions=revolutions, n_samples=n_samples, sample_every=sample_every)
+    case.switches["firing"] = "single"
+    case.solver.update(revolutions=revolutions, n_samples=n_samples, sample_every=sample_every)
     return case
 
 

@@ -64,7 +64,7 @@ def test_the_tuning_rule_puts_the_ring_mode_where_it_says(ring_config):
 def test_worked_example_type_runs(ring_config, make_case):
     _, config = ring_config
     case = case_config(config, "ring_400", 6000, "corrected")
-    case["solver"]["n_samples"] = 256
+    case.solver["n_samples"] = 256
     result = simulate(case)
     assert result.extra_dof_names == ("ring_rotation",)
     ring = result.positions[:, 2 * result.n_points]

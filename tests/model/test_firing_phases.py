@@ -41,11 +41,11 @@ SCHEMES = {"listing": LISTING, "text": text_phases()}
 
 def decoupled_case(make_case, scheme):
     case = make_case("free_end", RPM, "corrected")
-    case["model"]["shaft"]["youngs_modulus"] = 1.0e-3    # lbf/in²: no coupling between points
-    case["model"]["bearings"] = {"points": list(range(1, 20)), "stiffness": 1.0e6, "damping": 40.0}
-    case["model"]["excitation"]["breakpoints_deg"][0] = 180.0001   # deg (see the module docstring)
-    case["switches"]["firing"] = scheme
-    case["solver"].update(revolutions=20, n_samples=1024)
+    case.model["shaft"]["youngs_modulus"] = 1.0e-3    # lbf/in²: no coupling between points
+    case.model["bearings"] = {"points": list(range(1, 20)), "stiffness": 1.0e6, "damping": 40.0}
+    case.model["excitation"]["breakpoints_deg"][0] = 180.0001   # deg (see the module docstring)
+    case.switches["firing"] = scheme
+    case.solver.update(revolutions=20, n_samples=1024)
     return case
 
 
@@ -56,7 +56,7 @@ def test_text_order_gives_the_phases_of_the_text():
 @pytest.mark.parametrize("scheme", sorted(SCHEMES))
 def test_the_case_hands_the_kernel_the_phases_by_hand(make_case, scheme):
     case = make_case("free_end", RPM, "corrected")
-    case["switches"]["firing"] = scheme
+    case.switches["firing"] = scheme
     inputs, _ = kernel_inputs(case)
     got = {int(p) + 1: float(phase) / math.pi for p, phase in zip(inputs.piston_points, inputs.phases, strict=True)}
     assert got == pytest.approx(SCHEMES[scheme], abs=1e-15)

@@ -32,7 +32,7 @@ def test_thesis_fidelity_reproduces_the_flywheel_program(make_case):
     """Flywheel Design 2 at 5000 RPM, T > 0.7 s: the original program's output bit for bit."""
     header, reference = read_reference(REFERENCE)
     case = make_case("flywheel_2", 5000, "thesis")
-    assert header[0] == case["rpm"]  # Speed
+    assert header[0] == case.rpm  # Speed
     assert header[4] == 0.0          # bdamp: the flywheel listing adds no ground damper
     result = simulate(case)
     assert result.status == "ok"
@@ -72,11 +72,11 @@ def test_cd18_is_recomputed_from_the_flywheel_mass(crankshaft):
 
 def test_thin_flywheel_truncating_to_zero_is_refused_in_thesis_fidelity_only(make_case):
     case = make_case("flywheel_1", 3000, "thesis")
-    case["absorber"]["Lf"] = 0.5
+    case.absorber["Lf"] = 0.5
     with pytest.raises(ConfigError, match="'Lf'.*INTEGER 0"):
         kernel_inputs(case)
     corrected = make_case("flywheel_1", 3000, "corrected")
-    corrected["absorber"]["Lf"] = 0.5
+    corrected.absorber["Lf"] = 0.5
     _, assembly = kernel_inputs(corrected)
     assert assembly.chain.mass[18] > 0
 

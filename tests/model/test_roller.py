@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 
 import numpy as np
 import pytest
@@ -54,7 +55,7 @@ def test_listing_properties_are_those_of_the_fortran_program(make_case):
 def test_roller_1_reproduces_table_7(make_case, rpm):
     """Roller 1 (castor oil, 0.001 in) with the listing's skip restored at T_skip = 0.7 s."""
     case = make_case("roller_1", rpm, "thesis")
-    assert case["solver"]["t_skip"] == 0.7
+    assert case.solver["t_skip"] == 0.7
     result = simulate(case)
     assert result.status == "ok"
     ours = case_statistics(result_dataset(result, case))
@@ -174,7 +175,7 @@ def test_a_roller_may_be_given_by_its_radial_clearance(project_config, make_case
         np.testing.assert_allclose(b.dof_inertia, a.dof_inertia, rtol=1e-12)
     thicker = {**design, "clearance": 0.01}       # negative control: the clearance does change the roller
     case = make_case("roller_1", 4000, "corrected")
-    case["absorber"] = thicker
+    case = dataclasses.replace(case, absorber=thicker)
     assert not np.allclose(kernel_inputs(case)[0].coef, kernel_inputs(make_case("roller_1", 4000, "corrected"))[0].coef)
 
 

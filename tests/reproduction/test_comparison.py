@@ -11,7 +11,7 @@ import xarray as xr
 import yaml
 
 from thesis_repro.cli.main import EXIT_CONFIG, main
-from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.config.case import case_config
 from thesis_repro.config.loader import load_config
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, RunStatistics, write_design_table
 from thesis_repro.reproduction.comparison import change_text, compare_runs, compare_sweeps
@@ -47,7 +47,7 @@ def known(tmp_path_factory):
         for design, values in SUM_19.items():
             cases = [RunStatistics(run_file(fidelity, design, rpm), design, "plain", rpm, fidelity,
                                    "ok" if value is not None else "diverged", 0.7,
-                                   config_hash(case_config(config, design, rpm, fidelity)), _statistics(value), ())
+                                   case_config(config, design, rpm, fidelity).config_hash, _statistics(value), ())
                      for rpm, value in values.items()]
             if design == "free_end":
                 cases += [RunStatistics(run_file(fidelity, design, rpm, "as_run"), design, "as_run", rpm, fidelity,

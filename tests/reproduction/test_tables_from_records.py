@@ -33,7 +33,7 @@ def case_file(tmp_path):
     """A corrected free-end case file with a synthetic window (no simulation: the tables'
     plumbing is under test) and its run record holding its statistics, as a job writes them."""
     case = copy.deepcopy(case_config(load_config(), "free_end", 6000, "corrected"))
-    solver = case["solver"]
+    solver = case.solver
     count, every = solver["n_samples"], solver["sample_every"]
     steps = np.arange(1, count + 1, dtype=np.int64) * every
     t = steps * solver["dt"]

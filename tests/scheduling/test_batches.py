@@ -10,7 +10,6 @@ import pytest
 from thesis_repro.errors import ConfigError
 from thesis_repro.scheduling import batch_named, batch_runtime_minutes, case_batches, workflow_cases
 from thesis_repro.solver import batch
-from thesis_repro.solver.inputs import trajectory_key
 from thesis_repro.solver.kernel import spec_hash
 from thesis_repro.studies.settings import load_report_settings
 
@@ -41,7 +40,7 @@ def _trajectories(cases) -> dict[str, list[str]]:
     """Case files by trajectory (cases differing only in their output window)."""
     by_key: dict[str, list[str]] = {}
     for file, case in cases.cases.items():
-        by_key.setdefault(trajectory_key(case), []).append(file)
+        by_key.setdefault(case.trajectory_key, []).append(file)
     return by_key
 
 

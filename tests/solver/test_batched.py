@@ -34,12 +34,12 @@ def config():
 def short(config, design, rpm, fidelity, samples=12, **solver):
     """A short case: thesis windows start at T > 0.0005 s, corrected ones end after 1 revolution."""
     case = copy.deepcopy(case_config(config, design, rpm, fidelity))
-    if case["solver"]["window"] == "after_skip":
-        case["solver"]["t_skip"] = 0.0005
+    if case.solver["window"] == "after_skip":
+        case.solver["t_skip"] = 0.0005
     else:
-        case["solver"]["revolutions"] = 1
-    case["solver"]["n_samples"] = samples
-    case["solver"].update(solver)
+        case.solver["revolutions"] = 1
+    case.solver["n_samples"] = samples
+    case.solver.update(solver)
     return case
 
 
@@ -59,8 +59,8 @@ def bits(array):
 
 def assert_same(batched, case):
     status, steps, reference = single(case)
-    assert batched.status == status, (case["design"], case["rpm"], batched.status, status)
-    assert batched.n_steps == steps, (case["design"], case["rpm"], batched.n_steps, steps)
+    assert batched.status == status, (case.design, case.rpm, batched.status, status)
+    assert batched.n_steps == steps, (case.design, case.rpm, batched.n_steps, steps)
     if reference is not None:
         assert batched.positions.dtype == reference.positions.dtype
         assert batched.positions.shape == reference.positions.shape
@@ -160,7 +160,7 @@ def test_one_trajectory_many_windows(config):
     cases = []
     for t_skip in (0.0005, 0.001, 0.0015):
         case = copy.deepcopy(base)
-        case["solver"]["t_skip"] = t_skip
+        case.solver["t_skip"] = t_skip
         cases.append(case)
     other = copy.deepcopy(base)
     other["solver"].update(window="before_end", revolutions=0.3)   # another window kind, same trajectory
@@ -210,7 +210,7 @@ def test_full_length_three_windows(config):
     cases = []
     for t_skip in (0.7, 0.8, 0.9):
         case = copy.deepcopy(case_config(config, "ideal_10", 4000, "thesis"))
-        case["solver"]["t_skip"] = t_skip
+        case.solver["t_skip"] = t_skip
         cases.append(case)
     results = simulate_many(cases, lanes=1)
     for case, result in zip(cases, results, strict=False):

@@ -56,7 +56,7 @@ def test_a_non_finite_state_is_caught(tmp_path, make_case):
     """dt far beyond RK4's stability (not allowed by the schema; set directly): the state
     overflows to Inf/NaN, which the kernel catches even with no amplitude bound."""
     case = make_case("free_end", 6000, "thesis")
-    case["solver"].update(dt=1e-4, t_start=1e-4, amplitude_limit=float("inf"), n_samples=16)  # a window that fits
+    case.solver.update(dt=1e-4, t_start=1e-4, amplitude_limit=float("inf"), n_samples=16)  # a window that fits
     with pytest.raises(DivergenceError) as info:
         simulate(case)
     assert info.value.step > 0 and info.value.time_s == pytest.approx(info.value.step * 1e-4)
@@ -72,7 +72,7 @@ def test_a_non_finite_state_is_caught(tmp_path, make_case):
 
 def test_other_failures_are_tracked_as_failed(tmp_path, make_case, monkeypatch):
     case = make_case("free_end", 6000, "thesis")
-    case["solver"]["n_samples"] = 8
+    case.solver["n_samples"] = 8
 
     def disk_full(dataset, path):
         raise OSError("disk full")

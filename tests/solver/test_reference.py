@@ -25,7 +25,7 @@ def test_thesis_fidelity_matches_original_program(make_case, filename, design, r
     header, reference = read_reference(filename)
     assert header[0] == rpm
     case = make_case(design, rpm, "thesis")
-    assert header[1] == case["absorber"]["bdamp"]
+    assert header[1] == case.absorber["bdamp"]
     result = simulate(case)
     assert result.status == "ok"
     assert_matches_reference(result, reference)
@@ -35,7 +35,7 @@ def test_a_float64_port_would_fail_the_reference_check(make_case):
     """The bit-exactness criterion is sharp: float32 off changes the output far beyond 1e-6."""
     _, reference = read_reference(CASES[0][0])
     case = make_case("free_end", 4000, "thesis")
-    case["switches"]["float32"] = False
+    case.switches["float32"] = False
     ours = listing_columns(simulate(case))
     column = 2  # displacement of point 19
     error = np.max(np.abs(ours[:, column] - reference[:, column])) / np.max(np.abs(reference[:, column]))

@@ -25,7 +25,7 @@ def test_float32_half_step_is_two_to_the_minus_21(start):
 
 def test_listing_time_runs_at_0_953674_of_real_time(make_case):
     case = make_case("free_end", 6000, "thesis")
-    case["solver"]["n_samples"] = 64
+    case.solver["n_samples"] = 64
     result = simulate(case)
     steps = np.diff(result.step)
     assert np.all(steps == 200)
@@ -38,7 +38,7 @@ def test_listing_time_runs_at_0_953674_of_real_time(make_case):
 
 def test_thesis_window_starts_at_first_sample_after_skip(make_case):
     case = make_case("free_end", 3000, "thesis")
-    case["solver"].update(n_samples=16, t_skip=0.75)
+    case.solver.update(n_samples=16, t_skip=0.75)
     result = simulate(case)
     assert result.listing_time[0] > np.float32(0.75)
     assert result.listing_time[0] - 400 * HALF_STEP_DRIFT <= 0.75  # the previous sample was skipped
@@ -47,7 +47,7 @@ def test_thesis_window_starts_at_first_sample_after_skip(make_case):
 
 def test_corrected_window_is_last_samples_before_end(make_case):
     case = make_case("free_end", 6000, "corrected")
-    case["solver"]["n_samples"] = 32
+    case.solver["n_samples"] = 32
     result = simulate(case)
     end = run_end_time(case)
     assert end == pytest.approx(1.5)
@@ -60,7 +60,7 @@ def test_corrected_window_is_last_samples_before_end(make_case):
 
 def test_window_that_cannot_fit_is_an_error(make_case):
     case = make_case("free_end", 6000, "corrected")
-    case["solver"]["n_samples"] = 100000
+    case.solver["n_samples"] = 100000
     with pytest.raises(ValueError, match="do not fit"):
         window_steps(case)
 
@@ -69,7 +69,7 @@ def test_thesis_window_incomplete_before_t9_is_reported(make_case):
     """Free End at 6000 RPM with T_skip = 0.9 s does not fit before T9
     (docs/reproduction-notes.md#which-run-produced-which-table)."""
     case = make_case("free_end", 6000, "thesis")
-    case["solver"]["t_skip"] = 0.9
+    case.solver["t_skip"] = 0.9
     result = simulate(case)
     assert result.status == "window_incomplete"
     assert 0 < len(result.step) < 4096
@@ -91,8 +91,8 @@ WINDOW_CASES = {
 def test_window_fill_predicts_the_kernel_exactly(make_case, fidelity, solver, switches):
     """The clock replay / closed form gives the kernel's samples, first sample and last step."""
     case = make_case("free_end", 6000, fidelity)
-    case["solver"].update(solver)
-    case["switches"].update(switches)
+    case.solver.update(solver)
+    case.switches.update(switches)
     fill = window_fill(case)
     result = simulate(case)
     assert fill.recorded == len(result.step)
@@ -107,24 +107,24 @@ def test_admissible_speed_range_is_where_the_window_starts_to_fail(make_case, fi
     just above it it does not (negative control), and the message names rpm and the range."""
     case = make_case("free_end", 6000, fidelity)
     with pytest.raises(ConfigError) as info:
-        check_window({**case, "rpm": 1e5})
+        check_window(case.at_speed(1e5))
     message = str(info.value)
     assert message.startswith("rpm: 100000 rev/min") and "allowed: 0 < rpm <=" in message
     limit = float(message.split("rpm <=")[1].replace("about", "").split()[0])
     assert 6000 < limit < 1e5
-    assert window_fill({**case, "rpm": limit * 0.9999}).complete
+    assert window_fill(case.at_speed(limit * 0.9999)).complete
     if fidelity == "thesis":  # before_end raises while building the window, see below
-        assert not window_fill({**case, "rpm": limit * 1.0001}).complete
+        assert not window_fill(case.at_speed(limit * 1.0001)).complete
     else:
         with pytest.raises(ConfigError, match="do not fit"):
-            window_fill({**case, "rpm": limit * 1.0001})
+            window_fill(case.at_speed(limit * 1.0001))
 
 
 def test_a_stalled_float32_clock_is_replayed_without_looping(make_case):
     """Beyond T = 16 s, T + D1*.5 rounds back to T in float32: the listing's clock stops and
     the run goes on to max_steps. The replay detects it and agrees with the kernel."""
     case = make_case("free_end", 100, "thesis")  # T9 = 90 s: never reached by the drifting T
-    case["solver"].update(t_skip=15.9, n_samples=4, sample_every=5_000_000, sample_offset=1)
+    case.solver.update(t_skip=15.9, n_samples=4, sample_every=5_000_000, sample_offset=1)
     fill = window_fill(case)
     result = simulate(case)
     assert fill.recorded == len(result.step) and fill.last_step == result.n_steps

@@ -44,7 +44,7 @@ PROVENANCE_KEYS = ("Conventions", "format_version", "design", "design_type", "rp
 def roller_file(tmp_path_factory, project_config):
     """A short corrected roller case (it has the absorber's extra DOF), written and read back."""
     case = copy.deepcopy(case_config(project_config, "roller_1", 6000, "corrected"))
-    case["solver"].update(revolutions=2, n_samples=64)
+    case.solver.update(revolutions=2, n_samples=64)
     path = write_atomic(result_dataset(simulate(case), case), tmp_path_factory.mktemp("nc") / "roller.nc")
     with xr.open_dataset(path) as dataset:
         yield case, dataset.load()
@@ -54,7 +54,7 @@ def roller_file(tmp_path_factory, project_config):
 def thesis_file(tmp_path_factory, project_config):
     """A short thesis-fidelity case, whose listing clock drifts (0.953674 × real time)."""
     case = copy.deepcopy(case_config(project_config, "ideal_10", 6000, "thesis"))
-    case["solver"]["n_samples"] = 64
+    case.solver["n_samples"] = 64
     path = write_atomic(result_dataset(simulate(case), case), tmp_path_factory.mktemp("nc") / "ideal.nc")
     with xr.open_dataset(path) as dataset:
         yield case, dataset.load()
@@ -97,15 +97,15 @@ def test_provenance_attributes(roller_file):
     attrs = dataset.attrs
     missing = [key for key in PROVENANCE_KEYS if key not in attrs]
     assert not missing
-    assert json.loads(attrs["config_json"]) == json.loads(json.dumps(case))
+    assert json.loads(attrs["config_json"]) == json.loads(json.dumps(case.to_dict()))
     assert re.fullmatch(r"[0-9a-f]{64}", attrs["config_hash"])
     assert (attrs["design"], attrs["design_type"], attrs["fidelity"], attrs["rpm"]) == \
         ("roller_1", "roller", "corrected", 6000.0)
-    for key, value in case["switches"].items():
+    for key, value in case.switches.items():
         assert attrs[f"switch_{key}"] == (int(value) if isinstance(value, bool) else value), key
-    for key, value in case["solver"].items():
+    for key, value in case.solver.items():
         assert attrs[f"solver_{key}"] == value, key
-    assert attrs["design_ODR"] == case["absorber"]["ODR"]
+    assert attrs["design_ODR"] == case.absorber["ODR"]
     assert attrs["code_git_dirty"] in (0, 1)
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00", attrs["created"])
 

@@ -18,7 +18,6 @@ import xarray as xr
 from helpers import assert_git_commit
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.cli.runs.presentation import compare_runs, compare_text
-from thesis_repro.config.case import config_hash
 from thesis_repro.spectral import case_statistics
 from thesis_repro.storage import tracking
 from thesis_repro.storage.tracking import DB_ENV, INVOCATION_ENV, Store, data_sha256, feeding_runs, file_sha256
@@ -40,7 +39,7 @@ def fake_result(status="ok"):
 def record(store: Store, case: dict, output: Path, metrics=METRICS, status="ok") -> int:
     """Record a finished run of ``case`` whose output is ``output`` (written here)."""
     output.parent.mkdir(parents=True, exist_ok=True)
-    output.write_bytes(json.dumps(case, sort_keys=True).encode())
+    output.write_bytes(json.dumps(case.to_dict(), sort_keys=True).encode())
     run_id = store.start_run(case, output)
     store.finish_run(run_id, fake_result(status), output, metrics, {"n_samples": 4096}, 2.0, "d" * 64)
     return run_id
@@ -55,7 +54,7 @@ def populated(tmp_path, make_case):
     record(store, make_case("ideal_10", 6000, "corrected"), tmp_path / "b.nc",
            {"sum_10": 2.25, "max_10": 0.5, "sum_19": 2.75, "max_19": 0.25})
     changed = make_case("ideal_10", 6000, "thesis")
-    changed["absorber"]["bdamp"] = 30.0
+    changed.absorber["bdamp"] = 30.0
     record(store, changed, tmp_path / "c.nc", {**METRICS, "sum_10": 2.0})
     diverged = store.start_run(make_case("free_end", 3000, "thesis"), tmp_path / "d.nc")
     from thesis_repro.errors import DivergenceError
@@ -74,8 +73,8 @@ def test_a_run_records_every_field(tmp_path, make_case):
     [run] = store.runs()
     assert run["id"] == run_id and run["status"] == "ok" and run["window_status"] == "ok"
     assert (run["design"], run["fidelity"], run["rpm"]) == ("ideal_10", "thesis", 6000.0)
-    assert run["parameters"] == json.loads(json.dumps(case))
-    assert run["config_hash"] == config_hash(case)
+    assert run["parameters"] == json.loads(json.dumps(case.to_dict()))
+    assert run["config_hash"] == case.config_hash
     assert_git_commit(run["git_commit"])
     assert isinstance(run["git_dirty"], bool)
     assert run["package_versions"]["numpy"] and run["package_versions"]["python"]
@@ -234,7 +233,7 @@ def test_simulate_without_a_store_records_nothing(tmp_path, monkeypatch):
 
 def test_incomplete_window_has_no_metrics(make_case):
     case = make_case("free_end", 6000, "thesis")
-    case["solver"]["n_samples"] = 64
+    case.solver["n_samples"] = 64
     dataset = xr.Dataset({"displacement": (("sample", "point"), [[0.0] * 19] * 32)},
                          coords={"point": list(range(1, 20))})
     assert tracking.case_metrics(case, fake_result("window_incomplete"), dataset) == ({}, None)

@@ -266,8 +266,8 @@ def test_a_dotted_override_indexes_a_list(study_config):
 
     case = case_config(study_config, "free_end", 3000.0, "corrected")
     changed = apply_overrides(case, ["model.crank_web_masses.code.1.mass=0.005"])
-    assert changed["model"]["crank_web_masses"]["code"][1]["mass"] == 0.005
-    assert changed["model"]["crank_web_masses"]["code"][0] == case["model"]["crank_web_masses"]["code"][0]
+    assert changed.model["crank_web_masses"]["code"][1]["mass"] == 0.005
+    assert changed.model["crank_web_masses"]["code"][0] == case.model["crank_web_masses"]["code"][0]
     for bad, fragment in (("model.crank_web_masses.code.3.mass=1", "code.3 does not exist"),
                           ("model.crank_web_masses.code.x.mass=1", "code.x does not exist"),
                           ("model.crank_web_masses.code.3=1", "allowed here: indices 0 to 2")):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.case import Case, apply_overrides, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 
@@ -118,10 +118,10 @@ def _parameter(name: str, entry: dict, config: Config) -> UncertainParameter:
     return parameter
 
 
-def nominal_value(case: dict, path: str) -> float:
+def nominal_value(case: Case, path: str) -> float:
     """The number at dotted ``path`` of ``case`` (a number indexes a list); ConfigError when it
     does not exist or is not a number."""
-    target = case
+    target = case.to_dict()
     for part in path.split("."):
         if isinstance(target, list) and part.isdigit() and int(part) < len(target):
             target = target[int(part)]
@@ -131,7 +131,7 @@ def nominal_value(case: dict, path: str) -> float:
             allowed = ", ".join(sorted(target)) if isinstance(target, dict) else \
                 f"indices 0 to {len(target) - 1}" if isinstance(target, list) else "nothing (a value)"
             raise ConfigError(f"{path}: {part!r} does not exist in the case configuration of design "
-                              f"{case['design']!r}; allowed here: {allowed}")
+                              f"{case.design!r}; allowed here: {allowed}")
     if isinstance(target, bool) or not isinstance(target, (int, float)):
         raise ConfigError(f"{path} is {target!r}, not a number")
     return float(target)

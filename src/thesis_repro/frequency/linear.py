@@ -31,6 +31,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from thesis_repro.config.case import Case
 from thesis_repro.model.absorbers.base import (
     COUPLING_CENTRIFUGAL,
     COUPLING_DAMPER_FORCE,
@@ -96,22 +97,22 @@ def _state_vector(values, size: int, name: str) -> np.ndarray:
     return array
 
 
-def check_linear_case(case: dict) -> None:
+def check_linear_case(case: Case) -> None:
     """Raise ``ValueError`` naming the switch if a case is not a linear float64 machine.
 
     The thesis fidelity truncates every bending moment to whole in·lbf
     (``switches.integer_moments``), which no matrix describes, and works in float32
     (``switches.float32``); the linear model is that of the corrected fidelity.
     """
-    switches = case["switches"]
+    switches = case.switches
     for switch in ("integer_moments", "float32"):
         if switches[switch]:
-            raise ValueError(f"switches.{switch} = true in case {case['design']} at {case['rpm']} rev/min "
-                             f"({case['fidelity']} fidelity): the linear model needs {switch} = false "
+            raise ValueError(f"switches.{switch} = true in case {case.design} at {case.rpm} rev/min "
+                             f"({case.fidelity} fidelity): the linear model needs {switch} = false "
                              f"(use the corrected fidelity)")
 
 
-def linear_model(case: dict) -> LinearModel:
+def linear_model(case: Case) -> LinearModel:
     """The linear model of one case (design × speed, corrected fidelity).
 
     Built from :func:`thesis_repro.solver.inputs.kernel_inputs`, i.e. from the very arrays the
@@ -174,7 +175,7 @@ def centrifugal_speed_squared(rpm) -> np.ndarray:
     return omega * omega
 
 
-def speed_family(case: dict) -> SpeedFamily:
+def speed_family(case: Case) -> SpeedFamily:
     """The :class:`SpeedFamily` of ``case``'s design and fidelity, built from ``case`` (one
     assembly of the kernel's inputs), for re-use at every speed of a sweep.
 
@@ -195,22 +196,22 @@ def speed_family(case: dict) -> SpeedFamily:
     static = model.stiffness if centrifugal.size == 0 else from_kernel_inputs(
         inputs._replace(couplings=np.delete(couplings, centrifugal, axis=0),
                         coef=np.delete(coef, centrifugal, axis=0)), names).stiffness
-    return SpeedFamily(model=model, rpm=float(case["rpm"]), dofs=couplings[centrifugal, 1].astype(np.int64),
+    return SpeedFamily(model=model, rpm=float(case.rpm), dofs=couplings[centrifugal, 1].astype(np.int64),
                        coefficients=coef[centrifugal, 0].copy(), static_stiffness=static)
 
 
-def check_speed_family(family: SpeedFamily, case: dict, rpm: float) -> bool:
+def check_speed_family(family: SpeedFamily, case: Case, rpm: float) -> bool:
     """Whether ``family`` gives at ``rpm`` [rev/min] exactly the model :func:`linear_model`
     builds for ``case`` at that speed (every array bit for bit): false for an absorber type
     whose speed enters other than through its centrifugal couplings, or rounds Ω² otherwise."""
-    expected = linear_model({**case, "rpm": float(rpm)})
+    expected = linear_model(case.at_speed(float(rpm)))
     got = family.at(rpm)
     return got.force_parameters == expected.force_parameters and all(
         np.array_equal(getattr(got, name), getattr(expected, name))
         for name in ("mass", "damping", "stiffness", "piston_load", "piston_phases", "constant_load"))
 
 
-def models_by_speed(case: dict, check_rpm: float):
+def models_by_speed(case: Case, check_rpm: float):
     """A function rpm [rev/min] → the linear model of ``case``'s design at that speed, built once.
 
     The :class:`SpeedFamily` of ``case`` if it reproduces :func:`linear_model` at ``check_rpm``
@@ -222,7 +223,7 @@ def models_by_speed(case: dict, check_rpm: float):
         return lambda rpm: family.model
     if check_speed_family(family, case, check_rpm):
         return family.at
-    return lambda rpm: linear_model({**case, "rpm": float(rpm)})
+    return lambda rpm: linear_model(case.at_speed(float(rpm)))
 
 
 def from_kernel_inputs(inputs: KernelInputs, dof_names: tuple[str, ...]) -> LinearModel:

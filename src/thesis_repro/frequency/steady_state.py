@@ -31,7 +31,7 @@ import xarray as xr
 from numba import njit
 from scipy.signal import CZT
 
-from thesis_repro.config.case import case_config
+from thesis_repro.config.case import Case, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.frequency.force_series import MAX_HARMONICS, force_series
 from thesis_repro.frequency.linear import (
@@ -235,16 +235,16 @@ class SteadyState:
         return (1.0 if k == 0 else 2.0) * np.abs(self.harmonics[int(k)])
 
 
-def check_steady_case(case: dict) -> None:
+def check_steady_case(case: Case) -> None:
     """Raise ``ValueError`` naming the setting if the case's window or clock is not the
     corrected fidelity's (exact time ``switches.time_drift = false``, ``solver.window =
     before_end``), before any work."""
-    if case["switches"]["time_drift"]:
-        raise ValueError(f"switches.time_drift = true in case {case['design']} at {case['rpm']} rev/min: the "
+    if case.switches["time_drift"]:
+        raise ValueError(f"switches.time_drift = true in case {case.design} at {case.rpm} rev/min: the "
                          f"listing's drifting clock runs the excitation at 0.953674 x the speed; the steady "
                          f"state needs exact time (corrected fidelity)")
-    if case["solver"]["window"] != "before_end":
-        raise ValueError(f"solver.window = {case['solver']['window']!r}: the steady state is sampled in the "
+    if case.solver["window"] != "before_end":
+        raise ValueError(f"solver.window = {case.solver['window']!r}: the steady state is sampled in the "
                          f"corrected window 'before_end'")
 
 
@@ -261,9 +261,9 @@ def harmonic_count(rpm: float, max_frequency_hz: float) -> int:
     return count
 
 
-def window_times(case: dict) -> np.ndarray:
+def window_times(case: Case) -> np.ndarray:
     """Sample times t = t_start + step · dt [s] of the case's corrected output window."""
-    solver = case["solver"]
+    solver = case.solver
     first, _ = window_steps(case)
     steps = first + solver["sample_every"] * np.arange(solver["n_samples"])
     return solver["t_start"] + steps * solver["dt"]
@@ -319,21 +319,21 @@ def synthesise(harmonics, omega_1: float, t0: float, step: float, n_samples: int
     return _chirp_transform(harmonics.shape[0], int(n_samples), ratio)(coefficients).real.T
 
 
-def _steady_state(response, modal_loads: np.ndarray, case: dict, points,
+def _steady_state(response, modal_loads: np.ndarray, case: Case, points,
                   max_frequency_hz: float) -> SteadyState:
     """The steady state of ``case`` from the modal response of its machine (``response(rpm,
     omega, modal_loads)``) and the modal loads of at least its harmonics
     (:meth:`HarmonicSolver.modal_loads` of :func:`harmonic_loads`)."""
-    rpm = float(case["rpm"])
+    rpm = float(case.rpm)
     harmonics, omega = _harmonics(response, modal_loads, rpm, harmonic_count(rpm, max_frequency_hz))
     times = window_times(case)
-    step = case["solver"]["sample_every"] * case["solver"]["dt"]
+    step = case.solver["sample_every"] * case.solver["dt"]
     displacement = synthesise(harmonics, omega[1] if omega.size > 1 else 0.0, times[0], step, times.size)
     return SteadyState(rpm=rpm, points=points, time_s=times, displacement=displacement, harmonics=harmonics,
                        harmonic_frequency_hz=omega / (2 * np.pi))
 
 
-def steady_state(case: dict, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> SteadyState:
+def steady_state(case: Case, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ) -> SteadyState:
     """The periodic steady state of one case at mass points ``points`` (numbered from 1).
 
     ``case`` must be corrected-fidelity (float64, real moments, exact time, window
@@ -343,16 +343,10 @@ def steady_state(case: dict, points=THESIS_POINTS, max_frequency_hz: float = DEF
     check_steady_case(case)
     model = linear_model(case)
     points, dofs = _point_dofs(points, model.n_points)
-    count = harmonic_count(float(case["rpm"]), max_frequency_hz)
+    count = harmonic_count(float(case.rpm), max_frequency_hz)
     solver = HarmonicSolver(model, dofs)
     return _steady_state(lambda rpm, omega, modal: solver.modal_response(omega, modal),
                          solver.modal_loads(harmonic_loads(model, count)), case, points, max_frequency_hz)
-
-
-def _at_speed(case: dict, rpm: float) -> dict:
-    """``case`` at another speed [rev/min]: cases of one design and fidelity differ only in
-    ``rpm`` (:func:`thesis_repro.config.case.case_config`); the sections are shared, not copied."""
-    return {**case, "rpm": float(rpm)}
 
 
 class FamilySolver:
@@ -405,7 +399,7 @@ class FamilySolver:
         return response[:n_out] + np.einsum("rof,fr->of", update[:, :n_out, :], factor * shift[None, :])
 
 
-def _machines(family, case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
+def _machines(family, case: Case, grid: np.ndarray, dofs: np.ndarray, loads: np.ndarray, max_frequency_hz: float):
     """Yield (modal response at a speed: (rpm, omega, modal loads) -> Q, modal loads) for each
     speed of ``grid`` [rev/min].
 
@@ -431,7 +425,7 @@ def _machines(family, case: dict, grid: np.ndarray, dofs: np.ndarray, loads: np.
             yield solver.modal_response, modal_loads
         return
     for rpm in grid:
-        solver = HarmonicSolver(linear_model(_at_speed(case, rpm)), dofs)
+        solver = HarmonicSolver(linear_model(case.at_speed(float(rpm))), dofs)
         yield ((lambda rpm, omega, modal, solver=solver: solver.modal_response(omega, modal)),
                solver.modal_loads(loads[:, : harmonic_count(float(rpm), max_frequency_hz) + 1]))
 
@@ -444,7 +438,7 @@ def speed_array(rpms) -> np.ndarray:
     return grid
 
 
-def responses(case: dict, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ):
+def responses(case: Case, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ):
     """Yield the :class:`SteadyState` of ``case``'s design at each speed of ``rpms`` [rev/min], in order.
 
     The batched form of :func:`steady_state`: ``case`` (corrected fidelity, at any speed of the
@@ -454,13 +448,13 @@ def responses(case: dict, rpms, points=THESIS_POINTS, max_frequency_hz: float = 
     """
     check_steady_case(case)
     grid = speed_array(rpms)
-    case = _at_speed(case, float(grid.min()))
+    case = case.at_speed(float(grid.min()))
     family = speed_family(case)
     point_numbers, dofs = _point_dofs(points, family.model.n_points)
     loads = harmonic_loads(family.model, harmonic_count(float(grid.min()), max_frequency_hz))
     machines = _machines(family, case, grid, dofs, loads, max_frequency_hz)
     for rpm, (response, modal_loads) in zip(grid, machines, strict=True):
-        yield _steady_state(response, modal_loads, _at_speed(case, rpm), point_numbers, max_frequency_hz)
+        yield _steady_state(response, modal_loads, case.at_speed(float(rpm)), point_numbers, max_frequency_hz)
 
 
 def sweep(config: Config, design: str, rpms, points=THESIS_POINTS, max_frequency_hz: float = DEFAULT_MAX_FREQUENCY_HZ,

@@ -191,5 +191,5 @@ def verify(config: Config, design: str, checks, point: int = 19) -> list[tuple[f
         if result.status == "diverged":
             raise divergence_error(case, result)
         expected = steady_state(case, points=(point,)).statistics()[f"sum_{point}"]
-        rows.append((case["rpm"], expected, band_statistics(result.displacement[:, point - 1]).sum))
+        rows.append((case.rpm, expected, band_statistics(result.displacement[:, point - 1]).sum))
     return rows

@@ -42,8 +42,8 @@ def simulate_batch_job(rule: str, plan, outputs: list[str], log_path: str) -> No
             raise ConfigError(f"rule {rule}: outputs do not match its cases ({', '.join(files)})")
         index = {name: k for k, name in enumerate(files)}
         batches = [(item.spec, [index[name] for name in item.files]) for item in plan.batches]
-        fidelities = sorted({case["fidelity"] for case in plan.cases.values()})
-        speeds = sorted({float(case["rpm"]) for case in plan.cases.values()})
+        fidelities = sorted({case.fidelity for case in plan.cases.values()})
+        speeds = sorted({float(case.rpm) for case in plan.cases.values()})
         logger.info("%s", f"{rule}: {len(files)} cases in {len(batches)} lane batches, {'/'.join(fidelities)} "
                           f"fidelity, {speeds[0]:g}-{speeds[-1]:g} rev/min")
         run_cases(list(plan.cases.values()), case_files, records=True, batches=batches, summarise=summarise)

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.config.case import case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.reproduction.band_tables import read_peaks, read_rows
 from thesis_repro.reproduction.run_plan.plan import RunPlan
@@ -131,7 +131,7 @@ class ResultSet:
             return Case(fidelity, design, rpm, "not_run", f"{rpm_label(rpm)} rev/min is not among the workflow's "
                         f"speeds_rpm", label=label)
         # the workflow's own speed value: 3000 and 3000.0 are different configurations to the hash
-        expected = config_hash(case_config(self.config, design, speed, fidelity))
+        expected = case_config(self.config, design, speed, fidelity).config_hash
         return self._lookup(fidelity, design, rpm, run_file(fidelity, design, rpm), expected, label)
 
     def published_run(self, run: str, rpm: float, kind: str = "as_run") -> Case:

@@ -39,7 +39,7 @@ import numpy as np
 
 from thesis_repro.model.absorbers.base import Assembly
 from thesis_repro.solver import kernel
-from thesis_repro.solver.inputs import KernelInputs, kernel_inputs, trajectory_key
+from thesis_repro.solver.inputs import KernelInputs, kernel_inputs
 from thesis_repro.solver.result import SimulationResult
 
 #: Lane counts with a compiled specialisation; a batch uses one of them.
@@ -124,7 +124,7 @@ def _trajectories(cases, initial_positions):
         start = None if initial is None else np.asarray(initial, dtype=item.dtype)
         if start is not None and start.shape != (item.n_dof,):
             raise ValueError(f"initial_positions: expected {item.n_dof} values (one per DOF), got shape {start.shape}")
-        key = (trajectory_key(item.case), None if start is None else tuple(start.tolist()))
+        key = (item.case.trajectory_key, None if start is None else tuple(start.tolist()))
         if key not in trajectories:
             trajectories[key] = Lane(item, assembly, start, [])
         trajectories[key].members.append(index)
@@ -169,7 +169,7 @@ def family_spec(lanes: list, width: int, *, division: str = "exact", bake: bool 
     n_dof = max(ln.inputs.n_dof for ln in lanes)
     couplings = _merge_couplings([ln.inputs.coupling_rows for ln in lanes])
     values = np.array([lane_slots(ln.inputs, n_dof, couplings) for ln in lanes])
-    n_base = int(first.case["model"]["shaft"]["n_points"])
+    n_base = int(first.case.model["shaft"]["n_points"])
     # a family of one reads every coefficient per lane: one compiled kernel per structure,
     # not one per set of values (tests and single runs change the model freely)
     baked = bake and len(lanes) > 1
@@ -226,7 +226,7 @@ def plan(cases, initial_positions=None, *, lanes=None, mix="pad", division="exac
             item = members[0].inputs
             if (spec.float32, spec.integer_moments, spec.n_points, spec.piston_points) != (
                     bool(item.time_base[0]), bool(item.time_base[1]), item.n_points, pistons(item)[0]):
-                raise ValueError(f"{item.case['design']} at {item.case['rpm']} rev/min does not run in kernels of "
+                raise ValueError(f"{item.case.design} at {item.case.rpm} rev/min does not run in kernels of "
                                  f"this specification ({kernel.spec_hash(spec)})")
             family = spec
         else:
@@ -265,11 +265,11 @@ def run_batch(batch: Batch, inputs) -> list:
     lane_limit2 = np.full(spec.lanes, np.inf, dtype=dtype)
     for index, lane in enumerate(batch.lanes):
         lane_limit2[index] = lane.inputs.amplitude_limit * lane.inputs.amplitude_limit
-    solver = first.case["solver"]
+    solver = first.case.solver
     settings = kernel.Settings(f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]), f(60),
                                float(solver["dt"]), float(solver["t_start"]),
-                               bool(first.case["switches"]["time_drift"]),
-                               bool(first.case["switches"]["first_stage_zero_force"]),
+                               bool(first.case.switches["time_drift"]),
+                               bool(first.case.switches["first_stage_zero_force"]),
                                int(solver["sample_every"]), int(solver["sample_offset"]))
     windows, owners = [], []
     for index, lane in enumerate(batch.lanes):
@@ -300,7 +300,7 @@ def run_batch(batch: Batch, inputs) -> list:
         item = inputs[member]
         n_dof = item.n_dof
         rec = int(recorded[k])
-        dt = float(item.case["solver"]["dt"])
+        dt = float(item.case.solver["dt"])
         code = int(status[k])
         result = SimulationResult(
             positions=out_positions[row:row + rec, :n_dof].copy(), listing_time=out_time[row:row + rec].copy(),

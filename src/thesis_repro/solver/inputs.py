@@ -11,13 +11,12 @@ The output window:
 
 from __future__ import annotations
 
-import copy
-import json
 import math
 from typing import NamedTuple
 
 import numpy as np
 
+from thesis_repro.config.case import Case
 from thesis_repro.errors import ConfigError
 from thesis_repro.model.absorbers.base import Assembly
 from thesis_repro.model.absorbers.registry import assemble
@@ -29,14 +28,14 @@ from thesis_repro.solver import kernel
 MAX_STEPS = int(np.iinfo(np.int64).max)
 
 
-def run_end_time(case: dict) -> float:
+def run_end_time(case: Case) -> float:
     """End of the run, T9 = revolutions / (rpm / 60) [s] (the listing's ``T9``).
 
     Raises :class:`ConfigError` naming ``rpm`` and the smallest admissible speed when T9 is not a
     finite time, here or in the kernel's working dtype (a speed so small that rpm / 60 underflows
     or T9 overflows, e.g. 5e-324 rev/min)."""
-    revolutions, rpm = case["solver"]["revolutions"], case["rpm"]
-    dtype = np.float32 if case["switches"]["float32"] else np.float64
+    revolutions, rpm = case.solver["revolutions"], case.rpm
+    dtype = np.float32 if case.switches["float32"] else np.float64
     speed = rpm / 60.0
     end = revolutions / speed if speed > 0 else math.inf
     with np.errstate(over="ignore", divide="ignore", invalid="ignore", under="ignore"):
@@ -49,9 +48,9 @@ def run_end_time(case: dict) -> float:
     return end
 
 
-def window_steps(case: dict) -> tuple[int, int]:
+def window_steps(case: Case) -> tuple[int, int]:
     """(first_sample_step, max_steps) of the case's output window."""
-    solver = case["solver"]
+    solver = case.solver
     every, offset, count = solver["sample_every"], solver["sample_offset"], solver["n_samples"]
     end = run_end_time(case) / solver["dt"]
     end_steps = int(math.floor(end + 1e-9)) if end < MAX_STEPS else MAX_STEPS
@@ -62,7 +61,7 @@ def window_steps(case: dict) -> tuple[int, int]:
             shortest = (count - 1) * every + 1  # the first sample at step 1 or later
             needed_steps = shortest + (offset - shortest) % every
             limit = 60.0 * solver["revolutions"] / (needed_steps * solver["dt"])
-            raise ConfigError(f"rpm: {case['rpm']:g} rev/min: solver.window before_end: {count} samples every "
+            raise ConfigError(f"rpm: {case.rpm:g} rev/min: solver.window before_end: {count} samples every "
                               f"{every} steps do not fit in {end_steps} steps ({solver['revolutions']} revolutions); "
                               f"allowed: 0 < rpm <= {limit:.6g} rev/min with these solver settings")
         return first, last
@@ -100,10 +99,10 @@ class ClockOptions(NamedTuple):
     first_stage_zero_force: bool
 
 
-def kernel_clock(case: dict) -> tuple[ClockSettings, ClockOptions]:
+def kernel_clock(case: Case) -> tuple[ClockSettings, ClockOptions]:
     """The kernel's clock settings (s, in, rev/min, in the working dtype) and integer options of a
     case: its clock, output window and stopping rules (see :mod:`thesis_repro.solver.window`)."""
-    switches, solver = case["switches"], case["solver"]
+    switches, solver = case.switches, case.solver
     f = np.dtype(np.float32 if switches["float32"] else np.float64).type
     first_step, max_steps = window_steps(case)
     # a speed beyond the dtype's range (1e40 rev/min in float32) casts to inf, quietly: its window
@@ -112,8 +111,8 @@ def kernel_clock(case: dict) -> tuple[ClockSettings, ClockOptions]:
         settings = ClockSettings(
             f(solver["dt"]), f(0.5), f(2), f(6), f(solver["t_start"]),
             f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
-            f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
-            f(solver["amplitude_limit"]), f(case["rpm"]), f(60),
+            f(solver["revolutions"]) / (f(case.rpm) / f(60)),  # T9 = 150 / ((Speed) / 60)
+            f(solver["amplitude_limit"]), f(case.rpm), f(60),
         )
     options = ClockOptions(
         int(solver["sample_every"]), int(solver["sample_offset"]), int(first_step),
@@ -123,11 +122,6 @@ def kernel_clock(case: dict) -> tuple[ClockSettings, ClockOptions]:
     return settings, options
 
 
-#: Solver settings that only shape a case's output window: cases that differ only in these
-#: share one trajectory (:func:`trajectory_key`).
-WINDOW_KEYS = ("t_skip", "window", "n_samples", "revolutions")
-
-
 class KernelInputs(NamedTuple):
     """What the RK4 kernel needs of one case, in the working dtype (float32 for the thesis
     fidelity, float64 otherwise) unless noted. The same arrays feed the lane-batched kernel
@@ -135,7 +129,7 @@ class KernelInputs(NamedTuple):
     (:func:`thesis_repro.frequency.linear.from_kernel_inputs`).
     """
 
-    case: dict                  # the effective case configuration
+    case: Case                  # the effective case configuration
     dtype: type                 # np.float32 or np.float64
     chain: np.ndarray           # (CHAIN_ROWS, n) chain matrix (rows: thesis_repro.solver.kernel)
     dof_inertia: np.ndarray     # (n_dof,) mass [lbf·s²/in] or rotary inertia [lbf·in·s²] per DOF
@@ -165,28 +159,20 @@ class KernelInputs(NamedTuple):
         return tuple(tuple(int(v) for v in row) for row in self.couplings)
 
 
-def trajectory_key(case: dict) -> str:
-    """Identity of a case's trajectory: its configuration without the window-only solver keys."""
-    trajectory = copy.deepcopy(case)
-    for key in WINDOW_KEYS:
-        trajectory["solver"].pop(key, None)
-    return json.dumps(trajectory, sort_keys=True, default=str)
-
-
-def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
+def kernel_inputs(case: Case) -> tuple[KernelInputs, Assembly]:
     """The kernel inputs of a case and the absorber assembly they were built from."""
-    switches, solver = case["switches"], case["solver"]
+    switches, solver = case.switches, case.solver
     dtype = np.float32 if switches["float32"] else np.float64
     f = np.dtype(dtype).type
     listing_pi = switches["listing_pi"]
-    model = build_crankshaft(case["model"], dtype, listing_pi=listing_pi,
+    model = build_crankshaft(case.model, dtype, listing_pi=listing_pi,
                              crank_web_masses=switches["crank_web_masses"])
-    assembly = assemble(model, case["absorber"], switches, case["rpm"])
+    assembly = assemble(model, case.absorber, switches, case.rpm)
     chain = assembly.chain
     extra_inertia = np.asarray(assembly.extra_inertia, dtype=dtype)
     dof_inertia = np.concatenate([chain.mass, chain.inertia, extra_inertia]).astype(dtype)
-    force_params = force_parameters(case["model"]["excitation"], dtype, listing_pi=listing_pi)
-    piston_points, phases = firing_phases(case["model"]["excitation"], switches["firing"], force_params.pi)
+    force_params = force_parameters(case.model["excitation"], dtype, listing_pi=listing_pi)
+    piston_points, phases = firing_phases(case.model["excitation"], switches["firing"], force_params.pi)
     couplings = assembly.couplings
     coupling_index = np.array([(c.kind, c.dof_a, c.dof_b, c.dof_c) for c in couplings],
                               dtype=np.int64).reshape(-1, 4)
@@ -195,7 +181,7 @@ def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
         coef[row, :len(c.coefficients)] = [dtype(v) for v in c.coefficients]
     first_step, max_steps = window_steps(case)
     window = (f(solver["t_skip"]) if solver["window"] == "after_skip" else f(-1.0),
-              f(solver["revolutions"]) / (f(case["rpm"]) / f(60)),  # T9 = 150 / ((Speed) / 60)
+              f(solver["revolutions"]) / (f(case.rpm) / f(60)),  # T9 = 150 / ((Speed) / 60)
               int(first_step), int(solver["n_samples"]), int(max_steps))
     time_base = (bool(switches["float32"]), bool(switches["integer_moments"]), bool(switches["time_drift"]),
                  bool(switches["first_stage_zero_force"]), float(solver["dt"]), float(solver["t_start"]),
@@ -205,6 +191,6 @@ def kernel_inputs(case: dict) -> tuple[KernelInputs, Assembly]:
     return KernelInputs(
         case=case, dtype=dtype, chain=kernel.chain_matrix(chain), dof_inertia=dof_inertia,
         couplings=coupling_index, coef=coef, force_params=force_params, piston_points=piston_points,
-        phases=phases, speed=f(case["rpm"]), amplitude_limit=f(solver["amplitude_limit"]), window=window,
+        phases=phases, speed=f(case.rpm), amplitude_limit=f(solver["amplitude_limit"]), window=window,
         time_base=time_base,
     ), assembly

@@ -9,6 +9,7 @@ trajectory. :func:`simulate` is the batch of one. Each returns
 
 from __future__ import annotations
 
+from thesis_repro.config.case import Case
 from thesis_repro.errors import DivergenceError
 from thesis_repro.solver.batch import plan, run_batch
 from thesis_repro.solver.result import SimulationResult
@@ -37,7 +38,7 @@ def simulate_many(cases, initial_positions=None, *, batches=None, **options) -> 
     return results
 
 
-def simulate(case: dict, initial_positions=None, **options) -> SimulationResult:
+def simulate(case: Case, initial_positions=None, **options) -> SimulationResult:
     """Integrate one case (a batch of one) and return its output window.
 
     ``initial_positions`` (optional, one value per DOF: displacements [in], rotations
@@ -53,9 +54,9 @@ def simulate(case: dict, initial_positions=None, **options) -> SimulationResult:
     return result
 
 
-def divergence_error(case: dict, result: SimulationResult) -> DivergenceError:
+def divergence_error(case: Case, result: SimulationResult) -> DivergenceError:
     """The error of a diverged case: design, speed, fidelity, the step and time [s] it diverged at."""
     return DivergenceError(
-        f"{case['design']} at {case['rpm']} rev/min ({case['fidelity']}): the state diverged "
-        f"(non-finite or beyond amplitude_limit = {case['solver']['amplitude_limit']}) at step {result.n_steps} "
+        f"{case.design} at {case.rpm} rev/min ({case.fidelity}): the state diverged "
+        f"(non-finite or beyond amplitude_limit = {case.solver['amplitude_limit']}) at step {result.n_steps} "
         f"(t = {result.n_steps * result.dt:.6f} s)", result.n_steps, result.n_steps * result.dt)

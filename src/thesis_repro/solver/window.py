@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from thesis_repro.config.case import Case
 from thesis_repro.errors import ConfigError
 from thesis_repro.solver.inputs import MAX_STEPS, ClockOptions, ClockSettings, kernel_clock
 
@@ -140,15 +141,15 @@ def _replayed(settings: ClockSettings, options: ClockOptions) -> tuple[int, int,
     return int(recorded), int(first), int(last), float(before)
 
 
-def window_fill(case: dict, until_filled: bool = False) -> WindowFill:
+def window_fill(case: Case, until_filled: bool = False) -> WindowFill:
     """The output window the kernel will record for ``case`` (an effective case configuration).
 
     ``time_needed_s`` is computed for the exact clock always and for the drifting clock only
     with ``until_filled`` (a second replay, without the run's end).
     """
     settings, options = kernel_clock(case)
-    dtype = np.float32 if case["switches"]["float32"] else np.float64
-    solver = case["solver"]
+    dtype = np.float32 if case.switches["float32"] else np.float64
+    solver = case.solver
     if not options.time_drift:
         recorded, first, last, needed = _exact_clock_fill(settings, options, float(solver["dt"]),
                                                           float(solver["t_start"]), dtype)
@@ -170,19 +171,19 @@ def admissible_rpm(fill: WindowFill, revolutions: float) -> float:
     return math.inf if fill.time_needed_s <= 0 else 60.0 * revolutions / fill.time_needed_s
 
 
-def check_window(case: dict) -> WindowFill:
+def check_window(case: Case) -> WindowFill:
     """Raise :class:`ConfigError` when the output window of ``case`` cannot fill before the run
     ends, naming the admissible speeds [rev/min]; return the window otherwise."""
     fill = window_fill(case)
     if fill.complete:
         return fill
     fill = window_fill(case, until_filled=True)
-    solver = case["solver"]
+    solver = case.solver
     window = (f"{fill.n_samples} samples every {solver['sample_every']} steps of {solver['dt']} s "
               + (f"after T > t_skip = {solver['t_skip']} s" if solver["window"] == "after_skip"
                  else "before the end"))
     limit = admissible_rpm(fill, solver["revolutions"])
     allowed = (f"allowed: 0 < rpm <= {math.floor(limit * 1000) / 1000:g} rev/min with these solver settings"
                if limit > 0 else "no speed fills it with these solver settings (n_samples, sample_every, t_skip, dt)")
-    raise ConfigError(f"rpm: {case['rpm']:g} rev/min: the output window ({window}) holds only {fill.recorded} "
+    raise ConfigError(f"rpm: {case.rpm:g} rev/min: the output window ({window}) holds only {fill.recorded} "
                       f"of them when the run ends at T9 = {solver['revolutions']} revolutions / (rpm / 60); {allowed}")

@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from thesis_repro.config.case import config_hash
+from thesis_repro.config.case import Case
 from thesis_repro.errors import DivergenceError
 from thesis_repro.solver.result import SimulationResult
 from thesis_repro.storage.provenance import code_version, host, package_versions
@@ -68,20 +68,20 @@ def _int32(values: np.ndarray, name: str) -> np.ndarray:
     return values.astype(np.int32)
 
 
-def _title(case: dict) -> str:
-    return (f"thesis-repro: {case['absorber'].get('title', case['design'])} at {case['rpm']} rev/min, "
-            f"{case['fidelity']} fidelity")
+def _title(case: Case) -> str:
+    return (f"thesis-repro: {case.absorber.get('title', case.design)} at {case.rpm} rev/min, "
+            f"{case.fidelity} fidelity")
 
 
-def _identity(case: dict, status: str) -> dict:
+def _identity(case: Case, status: str) -> dict:
     """The attributes naming the case a file holds (design, rpm [rev/min], fidelity) and its ``status``."""
-    return {"format_version": FORMAT_VERSION, "design": case["design"], "design_type": case["absorber"]["type"],
-            "rpm": float(case["rpm"]), "rpm_units": "rev/min", "fidelity": case["fidelity"], "status": status}
+    return {"format_version": FORMAT_VERSION, "design": case.design, "design_type": case.absorber["type"],
+            "rpm": float(case.rpm), "rpm_units": "rev/min", "fidelity": case.fidelity, "status": status}
 
 
-def _configuration(case: dict) -> dict:
+def _configuration(case: Case) -> dict:
     """The effective configuration (JSON), its SHA-256 and the time the file was made (UTC)."""
-    return {"config_hash": config_hash(case), "config_json": json.dumps(case, sort_keys=True),
+    return {"config_hash": case.config_hash, "config_json": json.dumps(case.to_dict(), sort_keys=True),
             "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")}
 
 
@@ -90,7 +90,7 @@ def _prefixed(prefix: str, values: dict) -> dict:
     return {f"{prefix}_{k}": _attr(v) for k, v in values.items()}
 
 
-def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool = False) -> xr.Dataset:
+def result_dataset(result: SimulationResult, case: Case, allow_incomplete: bool = False) -> xr.Dataset:
     """An :class:`xarray.Dataset` of one case with CF-style attributes and provenance.
 
     ``allow_incomplete`` (the user asked to keep a run whose window did not fill) is recorded
@@ -121,7 +121,7 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
         coords["absorber_dof"] = ("absorber_dof", list(result.extra_dof_names))
     attrs = {
         "title": _title(case),
-        **cf_attributes(f"{case['design']} at {case['rpm']} rev/min ({case['fidelity']}) simulated",
+        **cf_attributes(f"{case.design} at {case.rpm} rev/min ({case.fidelity}) simulated",
                         "W. S. Pope (1997), Appendix A listings; see docs/fidelity-switches.md"),
         **_identity(case, result.status),
         "window_incomplete_allowed": int(allow_incomplete),
@@ -129,12 +129,12 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
         "wall_time_s": result.wall_time_s,
         "us_per_step": result.us_per_step,
         **_configuration(case),
-        **_prefixed("switch", case["switches"]),
-        **_prefixed("solver", case["solver"]),
-        **_prefixed("design", {k: v for k, v in case["absorber"].items() if k not in ("title", "description")}),
+        **_prefixed("switch", case.switches),
+        **_prefixed("solver", case.solver),
+        **_prefixed("design", {k: v for k, v in case.absorber.items() if k not in ("title", "description")}),
     }
     # the values the absorber ran with: the design's own unless a switch changed them (then a note says how)
-    designed = {k: v for k, v in case["absorber"].items() if k not in ("type", "title", "description")}
+    designed = {k: v for k, v in case.absorber.items() if k not in ("type", "title", "description")}
     attrs.update(_prefixed("effective", {**designed, **result.effective}))
     attrs["design_changes"] = "; ".join(result.notes) or "none: the design runs as designed"
     attrs.update(_prefixed("code", code_version()))
@@ -143,7 +143,7 @@ def result_dataset(result: SimulationResult, case: dict, allow_incomplete: bool 
     return xr.Dataset(data_vars=data_vars, coords=coords, attrs=attrs)
 
 
-def diverged_dataset(case: dict, error: DivergenceError) -> xr.Dataset:
+def diverged_dataset(case: Case, error: DivergenceError) -> xr.Dataset:
     """The status-only case file of a diverged case: no data variables, the attributes
     ``status`` (``diverged``), ``error``, ``diverged_step``, ``diverged_time_s`` [s] and the
     case's identity and provenance (design, rpm [rev/min], fidelity, config hash and JSON)."""
@@ -156,7 +156,7 @@ def diverged_dataset(case: dict, error: DivergenceError) -> xr.Dataset:
         "diverged_time_s": float(error.time_s),
         "diverged_time_s_units": "s",
         **_configuration(case),
-        **_prefixed("solver", case["solver"]),
+        **_prefixed("solver", case.solver),
         **_prefixed("code", code_version()),
         **_prefixed("host", host()),
     })

@@ -11,18 +11,18 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from thesis_repro.config.case import config_hash
+from thesis_repro.config.case import Case
 from thesis_repro.storage.atomic import write_text_atomic
 
 
-def write_run_record(path: Path | str, case: dict, status: str, **details) -> Path:
+def write_run_record(path: Path | str, case: Case, status: str, **details) -> Path:
     """Write the run record of a case (JSON, atomically).
 
     ``status`` is ``ok``, ``window_incomplete`` or ``diverged``; ``details`` are added as
     they are (e.g. ``netcdf``, ``n_steps``, ``us_per_step``, ``error``, ``step``, ``time_s``).
     """
-    record = {"design": case["design"], "rpm": case["rpm"], "fidelity": case["fidelity"], "status": status,
-              "config_hash": config_hash(case), **details}
+    record = {"design": case.design, "rpm": case.rpm, "fidelity": case.fidelity, "status": status,
+              "config_hash": case.config_hash, **details}
     return write_text_atomic(json.dumps(record, indent=1, sort_keys=True) + "\n", path)
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from thesis_repro.config.case import case_config, config_hash
+from thesis_repro.config.case import case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.frequency.campbell import LINEAR_FIDELITY, campbell, critical_grid, critical_speeds, engine_orders
 from thesis_repro.frequency.linear import linear_model
@@ -178,16 +178,16 @@ def agreement_dataset(config: Config, results_dir, designs) -> xr.Dataset:
         for rpm in config.speeds_rpm:
             case = case_config(config, design, rpm, LINEAR_FIDELITY)  # the workflow's value: its hash
             row = table.get(run_file(LINEAR_FIDELITY, design, rpm))
-            if row is not None and row["status"] == "ok" and row["config_hash"] == config_hash(case):
+            if row is not None and row["status"] == "ok" and row["config_hash"] == case.config_hash:
                 checked.append((case, row))
         if not checked:
             continue
         try:  # every speed of the design from one linear model (steady_state.responses)
-            states = list(responses(checked[0][0], [case["rpm"] for case, _ in checked], points=THESIS_POINTS))
+            states = list(responses(checked[0][0], [case.rpm for case, _ in checked], points=THESIS_POINTS))
         except RigidBodyModeError as error:
             skipped.append(rigid_body_skip(design, error))
             continue
-        rows += [(design, float(case["rpm"]), {k: row[k] for k in STATISTIC_FIELDS}, state.statistics())
+        rows += [(design, float(case.rpm), {k: row[k] for k in STATISTIC_FIELDS}, state.statistics())
                  for (case, row), state in zip(checked, states, strict=True)]
     data = {"design": (("case",), np.array([r[0] for r in rows], dtype=object)),
             "rpm": (("case",), np.array([r[1] for r in rows]), {"units": "rev/min"})}

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.case import Case, apply_overrides, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import DivergenceError
 from thesis_repro.frequency.linear import linear_model
@@ -46,11 +46,11 @@ def elastomer_switches(config: Config) -> list[str]:
     return [s for s in thesis if s.startswith("elastomer_") and thesis[s] != corrected[s]]
 
 
-def stability(case: dict) -> dict:
+def stability(case: Case) -> dict:
     """RK4 stability of ``case``'s linear model at its ``dt``: the largest |λ|·dt, Re λ·dt (> 0:
     the machine itself has a growing motion) and |R(λ·dt)| (> 1: RK4 at this step grows)."""
     eigenvalues, _ = eigensystem(linear_model(case))
-    dt = float(case["solver"]["dt"])
+    dt = float(case.solver["dt"])
     amplification = rk4_amplification(eigenvalues, dt)
     worst = int(np.argmax(amplification))
     return {"max_abs_lambda_dt": float(np.max(np.abs(eigenvalues)) * dt),
@@ -60,20 +60,20 @@ def stability(case: dict) -> dict:
             "stable": bool(amplification[worst] <= 1.0 + 1e-12)}
 
 
-def machine_variants(config: Config, design: str, rpm: float) -> dict[str, dict]:
+def machine_variants(config: Config, design: str, rpm: float) -> dict[str, Case]:
     """Label → case: the listing's elastomer (float64, real moments), each quirk alone, corrected."""
     thesis = case_config(config, design, rpm, "thesis")
     variants = {"listing (every elastomer quirk; float64, real moments)":
                 apply_overrides(thesis, ["float32=false", "integer_moments=false"])}
     corrected = case_config(config, design, rpm, "corrected")
     for switch in elastomer_switches(config):
-        value = override_text(thesis["switches"][switch])
+        value = override_text(thesis.switches[switch])
         variants[f"corrected + {switch} = {value}"] = apply_overrides(corrected, [f"{switch}={value}"])
     variants["corrected"] = corrected
     return variants
 
 
-def printed_run(config: Config, design: str, rpm: float) -> dict:
+def printed_run(config: Config, design: str, rpm: float) -> Case:
     """The printed program (thesis fidelity) of ``design`` at ``rpm``: where it diverges."""
     case = case_config(config, design, rpm, "thesis")
     try:

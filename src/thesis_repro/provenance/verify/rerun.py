@@ -10,7 +10,6 @@ from collections import defaultdict
 import numpy as np
 import xarray as xr
 
-from thesis_repro.config.case import config_hash
 from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance.verify.source import Case, Check
 from thesis_repro.solver.simulate import simulate_many
@@ -36,7 +35,7 @@ def sample(cases: list[Case], size: int | None) -> list[Case]:
     groups = defaultdict(list)
     for case in sorted(runnable, key=lambda c: (c.record.get("status") != "ok",  # a diverged case only if no other
                                                 c.record.get("n_steps") or c.row.get("n_steps") or 0, c.relative)):
-        groups[(case.case["absorber"]["type"], case.case["fidelity"])].append(case)
+        groups[(case.case.absorber["type"], case.case.fidelity)].append(case)
     chosen, rank = [], 0
     while len(chosen) < max(size, len(groups)) and any(rank < len(g) for g in groups.values()):
         chosen += [g[rank] for _, g in sorted(groups.items()) if rank < len(g)]
@@ -72,7 +71,7 @@ def rerun(cases: list[Case]) -> list[Check]:
     configurations = []
     for case in cases:
         configuration = case.case
-        if config_hash(configuration) != case.row.get("config_hash"):
+        if configuration.config_hash != case.row.get("config_hash"):
             raise ProvenanceError(f"{case.relative}: its run record's configuration does not have its config hash")
         configurations.append(configuration)
     checks = []
@@ -86,7 +85,7 @@ def rerun(cases: list[Case]) -> list[Check]:
         data = data_sha256(dataset)
         if data == case.row.get("data_sha256"):
             checks.append(Check(case.relative, True, "re-run bit for bit (data hash)"))
-        elif configuration["fidelity"] == "corrected" and (worst := _close(case, dataset)) <= CORRECTED_RTOL:
+        elif configuration.fidelity == "corrected" and (worst := _close(case, dataset)) <= CORRECTED_RTOL:
             checks.append(Check(case.relative, True, f"re-run within {CORRECTED_RTOL:g} (largest relative difference "
                                                      f"{worst:.1e}){_versions_note(case)}"))
         else:

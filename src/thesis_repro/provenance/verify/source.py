@@ -12,6 +12,7 @@ from urllib.parse import unquote, urlparse
 
 import numpy as np
 
+from thesis_repro.config.case import Case as CaseConfig
 from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance import project
 from thesis_repro.provenance.run_crate import CONFIGURATION_FILE, README_FILE, WORKFLOW_FOLDER
@@ -33,8 +34,9 @@ class Case(NamedTuple):
         return self.record.get("tracking", {}).get("row", {})
 
     @property
-    def case(self) -> dict:
-        return json.loads(self.row["config_json"])
+    def case(self) -> CaseConfig:
+        """The case configuration the run record's tracking row holds."""
+        return CaseConfig.from_dict(json.loads(self.row["config_json"]))
 
 
 class Source(NamedTuple):

@@ -13,7 +13,7 @@ spec at each workflow speed to one result file:
 * a spec whose effective case configuration equals a plain workflow run uses that file,
   ``runs/{fidelity}/{design}/{rpm}.nc``;
 * any other spec is a *variant*, ``runs/{fidelity}/{design}/{variant}/{rpm}.nc``, and
-  identical variant configurations share one file (compared by :func:`physics_hash`).
+  identical variant configurations share one file (compared by :attr:`~thesis_repro.config.case.Case.physics_hash`).
 
 Paths in a plan are relative to the results directory (``results/`` by default).
 

@@ -1,12 +1,11 @@
 """The resolved run plan of the published tables: the two specs of a run (:data:`KINDS`), the
 resolution of one spec at one speed (:class:`Resolution`), a table's blocks (:class:`TablePlan`)
-and the plan (:class:`RunPlan`); :func:`physics_hash` identifies what a case simulates."""
+and the plan (:class:`RunPlan`)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from thesis_repro.config.case import config_hash
 from thesis_repro.config.loader import DEFAULTS_DIR
 from thesis_repro.reproduction.published import STATISTICS
 from thesis_repro.storage.layout import rpm_label
@@ -19,16 +18,6 @@ KINDS: tuple[str, ...] = ("as_run", "as_printed")
 
 #: Published tables that hold statistics of runs (Table 2 is model data).
 STATISTICS_TABLES: tuple[int, ...] = tuple(sorted(t for t in STATISTICS if t != 2))
-
-
-def physics_hash(case: dict) -> str:
-    """SHA-256 of a case configuration without its names (design name, title, description).
-
-    Two cases with the same hash simulate the same thing (same fidelity, switches, solver,
-    model, absorber parameters and speed in rev/min), whatever their design is called.
-    """
-    absorber = {k: v for k, v in case["absorber"].items() if k not in ("title", "description")}
-    return config_hash({**{k: v for k, v in case.items() if k != "design"}, "absorber": absorber})
 
 
 @dataclass(frozen=True)

@@ -7,12 +7,12 @@ import copy
 from dataclasses import replace
 from pathlib import Path
 
-from thesis_repro.config.case import config_hash
+from thesis_repro.config.case import Case
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import prepare_cases
 from thesis_repro.model.absorbers.registry import absorber_types
-from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, Resolution, RunPlan, physics_hash
+from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, Resolution, RunPlan
 from thesis_repro.reproduction.run_plan.validation import Spec, parse_runs, read_runs_document
 from thesis_repro.solver.window import window_fill
 from thesis_repro.storage.layout import run_file
@@ -23,10 +23,9 @@ class _Cases:
 
     def __init__(self, config: Config, fidelity: str):
         self.config, self.fidelity = config, fidelity
-        self._base: dict[tuple, dict] = {}
+        self._base: dict[tuple, Case] = {}
 
-    def case(self, design: str, overrides: tuple[str, ...], rpm: float, where: str) -> dict:
-
+    def case(self, design: str, overrides: tuple[str, ...], rpm: float, where: str) -> Case:
         key = (design, overrides)
         if key not in self._base:
             try:
@@ -34,7 +33,7 @@ class _Cases:
                                                allow_incomplete=True)[0]  # the plan says if it cannot fill
             except ValueError as error:  # ConfigError, or a window that cannot fit
                 raise ConfigError(f"{where}: {error}") from None
-        return {**self._base[key], "rpm": rpm}
+        return self._base[key].at_speed(rpm)
 
 
 def build_plan(config: Config, path: Path | str = RUNS_FILE, document: object = None) -> RunPlan:
@@ -70,7 +69,7 @@ def build_plan(config: Config, path: Path | str = RUNS_FILE, document: object = 
     for design in selected:
         for rpm in speeds:
             case = cases.case(design, (), rpm, f"{source}: plain run of {design}")
-            plain_by_hash.setdefault(physics_hash(case), (run_file(fidelity, design, rpm), config_hash(case)))
+            plain_by_hash.setdefault(case.physics_hash, (run_file(fidelity, design, rpm), case.config_hash))
     variant_by_hash: dict[str, str] = {}   # physics hash -> variant file
     for name, specs in parsed.items():
         for kind, spec in specs.items():
@@ -82,7 +81,7 @@ def build_plan(config: Config, path: Path | str = RUNS_FILE, document: object = 
                     if not _window_fills(case):  # e.g. a user's shortened runs: said, not run
                         resolution = replace(resolution, status="not_run", reason=(
                             f"its output window cannot fill with this configuration's solver settings "
-                            f"({case['solver']['revolutions']} revolutions)"))
+                            f"({case.solver['revolutions']} revolutions)"))
                     else:
                         file, expected = _file_of(plan, case, spec.variant, plain_by_hash, variant_by_hash, where)
                         resolution = replace(resolution, path=file, config_hash=expected)
@@ -90,7 +89,7 @@ def build_plan(config: Config, path: Path | str = RUNS_FILE, document: object = 
     return plan
 
 
-def _window_fills(case: dict) -> bool:
+def _window_fills(case: Case) -> bool:
     """Whether a planned case's output window fills before its run ends (its solver settings may be
     a user's shortened ones)."""
     try:
@@ -99,20 +98,20 @@ def _window_fills(case: dict) -> bool:
         return False
 
 
-def _file_of(plan: RunPlan, case: dict, variant: str, plain_by_hash: dict, variant_by_hash: dict, where: str):
+def _file_of(plan: RunPlan, case: Case, variant: str, plain_by_hash: dict, variant_by_hash: dict, where: str):
     """(result file, its config hash) of a planned case: a plain run, a known variant or a new variant."""
-    key = physics_hash(case)
+    key = case.physics_hash
     if key in plain_by_hash:
         return plain_by_hash[key]
     if key not in variant_by_hash:
-        file = run_file(plan.fidelity, case["design"], case["rpm"], variant)
+        file = run_file(plan.fidelity, case.design, case.rpm, variant)
         if file in plan.variants:
             raise ConfigError(f"{where}: {file} would hold two different configurations; "
                               f"give one of the specs its own 'variant' name")
         variant_by_hash[key] = file
         plan.variants[file] = copy.deepcopy(case)
     file = variant_by_hash[key]
-    return file, config_hash(plan.variants[file])
+    return file, plan.variants[file].config_hash
 
 
 def _resolve(config: Config, name: str, kind: str, spec: Spec, rpm: float, requires, selected, where) -> Resolution:

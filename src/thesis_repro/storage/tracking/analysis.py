@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
-from thesis_repro.config.case import case_config
+from thesis_repro.config.case import Case, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.solver.window import check_window
@@ -17,7 +17,7 @@ from thesis_repro.spectral import band_bins, window_analysis, window_statistics
 # --------------------------------------------------------------------------------------------
 
 
-def analysis_settings(case: dict) -> dict:
+def analysis_settings(case: Case) -> dict:
     """Settings of the band statistics of a case's output window.
 
     ``n_samples`` = ``solver.n_samples`` (FFT length N, a power of two),
@@ -25,23 +25,23 @@ def analysis_settings(case: dict) -> dict:
     thesis), ``band_hz`` = the thesis band (150, 550) [Hz], ``convention`` = ``"psplot"``,
     ``points`` = (10, 19).
     """
-    solver = case["solver"]
+    solver = case.solver
     analysis = asdict(window_analysis(solver["n_samples"], solver["sample_every"], solver["dt"]))
     return {**analysis, "n_samples": solver["n_samples"], "band_hz": list(analysis["band_hz"]),
             "points": list(analysis["points"])}
 
 
-def _source_of(case: dict, config: Config | None, key: str) -> str:
+def _source_of(case: Case, config: Config | None, key: str) -> str:
     """Where a solver value of a case came from: the fidelities file, or a --set override."""
     if config is not None:
-        entry = config.fidelity_table.get(case["fidelity"], {}).get("solver", {})
-        if entry.get(key) == case["solver"][key]:
+        entry = config.fidelity_table.get(case.fidelity, {}).get("solver", {})
+        if entry.get(key) == case.solver[key]:
             return config.sources.fidelities
-        return f"--set {key}={case['solver'][key]!r} (case {case['design']} at {case['rpm']:g} rev/min)"
-    return f"case {case['design']} at {case['rpm']:g} rev/min"
+        return f"--set {key}={case.solver[key]!r} (case {case.design} at {case.rpm:g} rev/min)"
+    return f"case {case.design} at {case.rpm:g} rev/min"
 
 
-def check_analysis_settings(case: dict, config: Config | None = None) -> None:
+def check_analysis_settings(case: Case, config: Config | None = None) -> None:
     """Reject a case whose output window cannot give the band statistics.
 
     The FFT length ``solver.n_samples`` must be a power of two, and the band (150–550 Hz)
@@ -51,8 +51,8 @@ def check_analysis_settings(case: dict, config: Config | None = None) -> None:
     (the fidelity) and the field.
     """
     settings = analysis_settings(case)
-    solver = case["solver"]
-    fidelity = case["fidelity"]
+    solver = case.solver
+    fidelity = case.fidelity
     n = solver["n_samples"]
     if isinstance(n, float) and n.is_integer():
         n = int(n)
@@ -96,7 +96,7 @@ def check_workflow(settings: Config) -> None:
                             from None
 
 
-def case_metrics(case: dict, result, dataset) -> tuple[dict[str, float], dict | None]:
+def case_metrics(case: Case, result, dataset) -> tuple[dict[str, float], dict | None]:
     """Band statistics of a simulated case and their settings, or ``({}, None)``.
 
     Computed (:func:`thesis_repro.spectral.window_statistics`, FFT amplitude in inch) when
@@ -104,7 +104,7 @@ def case_metrics(case: dict, result, dataset) -> tuple[dict[str, float], dict | 
     the thesis) with a valid FFT length and band.
     """
     settings = analysis_settings(case)
-    solver = case["solver"]
+    solver = case.solver
     if result.status != "ok" or dataset.sizes.get("sample") != settings["n_samples"]:
         return {}, None
     try:

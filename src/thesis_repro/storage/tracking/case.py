@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+from thesis_repro.config.case import Case
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import TrackingError
 from thesis_repro.storage.tracking.analysis import case_metrics
@@ -34,7 +35,7 @@ class CaseRun:
     into the run record beside the case file, for the head node to load); with a ``store``
     it is also written to the store as the run goes (a local run)."""
 
-    def __init__(self, store: Store | None, case: dict, output: Path | str):
+    def __init__(self, store: Store | None, case: Case, output: Path | str):
         self.store, self.case, self.output = store, case, output
         invocation = os.environ.get(INVOCATION_ENV)
         self.row = started_row(case, output, int(invocation) if invocation and invocation.isdigit() else None)
@@ -82,7 +83,7 @@ class CaseRun:
         return False
 
 
-def track(store: Store | None, case: dict, output: Path | str) -> CaseRun:
+def track(store: Store | None, case: Case, output: Path | str) -> CaseRun:
     """A :class:`CaseRun` context manager for one case (no-op when ``store`` is None)."""
     return CaseRun(store, case, output)
 

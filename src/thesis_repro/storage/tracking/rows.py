@@ -15,7 +15,7 @@ import os
 import uuid
 from pathlib import Path
 
-from thesis_repro.config.case import config_hash
+from thesis_repro.config.case import Case
 from thesis_repro.errors import DivergenceError
 from thesis_repro.storage.provenance import code_version, host, package_versions
 
@@ -51,11 +51,11 @@ def provenance_values() -> dict:
             "hostname": machine["hostname"], "pid": os.getpid(), "slurm_job_id": os.environ.get(SLURM_JOB_ENV)}
 
 
-def started_row(case: dict, output: Path | str | None, invocation_id: int | None) -> dict:
+def started_row(case: Case, output: Path | str | None, invocation_id: int | None) -> dict:
     """The row of a case about to be simulated (status ``running``), with a new ``run_uid``."""
-    return {"run_uid": uuid.uuid4().hex, "invocation_id": invocation_id, "design": case["design"],
-            "fidelity": case["fidelity"], "rpm": float(case["rpm"]), "config_json": as_json(case),
-            "config_hash": config_hash(case), **provenance_values(), "started_at": now(), "status": "running",
+    return {"run_uid": uuid.uuid4().hex, "invocation_id": invocation_id, "design": case.design,
+            "fidelity": case.fidelity, "rpm": float(case.rpm), "config_json": as_json(case.to_dict()),
+            "config_hash": case.config_hash, **provenance_values(), "started_at": now(), "status": "running",
             "output_path": str(Path(output).resolve()) if output is not None else None}
 
 

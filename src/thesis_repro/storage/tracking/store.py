@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from thesis_repro.config.case import Case
 from thesis_repro.errors import ConfigError, TrackingError
 from thesis_repro.storage.tracking.rows import (
     as_json,
@@ -252,7 +253,7 @@ class Store:
 
     # -- runs ----------------------------------------------------------------------------
 
-    def start_run(self, case: dict, output: Path | str | None = None) -> int:
+    def start_run(self, case: Case, output: Path | str | None = None) -> int:
         """Record a case about to be simulated (status ``running``); returns its run id."""
         with self._write() as connection:
             return self._insert(connection, "runs", started_row(case, output, self.invocation_id))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from thesis_repro.config.case import apply_overrides, case_config
+from thesis_repro.config.case import Case, apply_overrides, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.execution import run_cases
@@ -17,7 +17,7 @@ from thesis_repro.storage.layout import run_file
 from thesis_repro.studies.forensics.space import Candidate, SearchSpace, forensics_directory
 
 
-def candidate_case(config: Config, fidelity: str, candidate: Candidate, rpm) -> dict:
+def candidate_case(config: Config, fidelity: str, candidate: Candidate, rpm) -> Case:
     """The effective case configuration of ``candidate`` at ``rpm`` (rev/min)."""
     return apply_overrides(case_config(config, candidate.design, rpm, fidelity), list(candidate.overrides))
 
@@ -42,10 +42,10 @@ def block_cells(plan: RunPlan, block: str, speeds) -> list:
     return cells
 
 
-def _baselines(config: Config, plan: RunPlan, space: SearchSpace) -> dict[str, dict]:
+def _baselines(config: Config, plan: RunPlan, space: SearchSpace) -> dict[str, Case]:
     """Case files (relative paths of the workflow's plan) and configurations of the other runs
     that the block's cells need (the baselines of peak increases)."""
-    needed: dict[str, dict] = {}
+    needed: dict[str, Case] = {}
     for cell in block_cells(plan, space.block, space.speeds):
         table = plan.tables[cell.table]
         for run in (table.run_for(cell.design, cell.point),
@@ -64,11 +64,11 @@ def _baselines(config: Config, plan: RunPlan, space: SearchSpace) -> dict[str, d
     return needed
 
 
-def forensic_cases(config: Config, spaces: list[SearchSpace], plan: RunPlan | None = None) -> dict[str, dict]:
+def forensic_cases(config: Config, spaces: list[SearchSpace], plan: RunPlan | None = None) -> dict[str, Case]:
     """Every case of the search: ``{path relative to {results}/forensics: case configuration}``,
     candidates (identical ones of two spaces once) and baselines, in job order."""
     plan = plan or build_plan(config)
-    cases: dict[str, dict] = {}
+    cases: dict[str, Case] = {}
     for space in spaces:
         for candidate in space.candidates:
             for rpm in space.speeds:

@@ -82,7 +82,7 @@ def load_space(path: Path | str, config: Config, fidelity: str, published_speeds
     paths = override_keys(base)
 
     def configured(key):
-        value = base
+        value = base.to_dict()
         for part in paths[key]:
             value = value[part]
         return value

@@ -13,7 +13,6 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from thesis_repro.config.case import config_hash
 from thesis_repro.config.configuration import Config
 from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff.cells import COMPUTED, DEFAULT_TOLERANCE, EXEMPT_FLAGS, compare_cells
@@ -97,7 +96,7 @@ def write_forensics(config: Config, spaces: list[SearchSpace], results_dir: Path
     plan = build_plan(config)
     root = forensics_directory(results_dir)
     cases = forensic_cases(config, spaces, plan)
-    hashes = {path: config_hash(case) for path, case in cases.items()}
+    hashes = {path: case.config_hash for path, case in cases.items()}
     ran = {p for p in cases if record_path(root / p).is_file()}
     by_design: dict[str, list[str]] = {}
     for path in cases:

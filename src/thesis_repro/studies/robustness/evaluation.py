@@ -22,6 +22,7 @@ from functools import cache
 import numpy as np
 import xarray as xr
 
+from thesis_repro.config.case import Case as CaseConfig
 from thesis_repro.config.case import apply_overrides, case_config
 from thesis_repro.config.configuration import Config
 from thesis_repro.config.robustness import RobustnessStudy, nominal_value
@@ -40,11 +41,11 @@ STATISTICS = ("sum", "max")
 STATUS_CODES = {HOLDS: 1, FAILS: 0, NOT_EVALUABLE: -1}
 
 
-def sample_overrides(study: RobustnessStudy, factors, case: dict, absorber: bool) -> list[str]:
+def sample_overrides(study: RobustnessStudy, factors, case: CaseConfig, absorber: bool) -> list[str]:
     """The ``PATH=VALUE`` overrides of ``case`` for the sample ``factors`` (one per parameter):
     those of the model parameters (``absorber`` false) or those of the absorber parameters that
     apply to the case's design (``absorber`` true)."""
-    kind = case["absorber"]["type"]
+    kind = case.absorber["type"]
     return [f"{path}={nominal_value(case, path) * float(factor)!r}"
             for parameter, factor in zip(study.parameters, factors, strict=True)
             if bool(parameter.types) == absorber and parameter.applies_to(kind) for path in parameter.paths]
