@@ -122,6 +122,7 @@ def test_no_module_is_named_after_a_standard_library_module():
 #: imports only the modules listed before it in its package (the writers never feed the
 #: computation, the validation never resolves, the presentation never parses arguments).
 SPLIT_PACKAGES = {
+    "thesis_repro.config": ("configuration", "design_grid", "loader", "case", "robustness"),
     "thesis_repro.reproduction.run_plan": ("plan", "validation", "resolution"),
     "thesis_repro.reproduction.diff": ("cells", "compute", ("markdown", "csv_table", "json_document"), "files"),
     "thesis_repro.studies.forensics": ("space", ("loading", "cases"), "ranking"),

@@ -51,7 +51,7 @@ class Beyond:
         self.config = results.config
 
     def _title(self, design: str) -> str:
-        return self.config.design_table.get(design, {}).get("title", design)
+        return self.config.design_title(design)
 
     # -- modes and Campbell --------------------------------------------------------------------
 

@@ -50,7 +50,7 @@ class Corrected:
         return list(dict.fromkeys(run for runs in (plan.blocks.values() if plan else []) for run in runs.values()))
 
     def _title(self, design: str) -> str:
-        return self.results.config.design_table.get(design, {}).get("title", design)
+        return self.results.config.design_title(design)
 
     def table(self, table: int) -> Table:
         """The corrected statistics [in] of ``table``'s designs per speed, with the change against the

@@ -119,7 +119,7 @@ class ResultSet:
 
     def plain(self, fidelity: str, design: str, rpm: float) -> Case:
         """The workflow's own run of ``design`` at ``rpm`` [rev/min] in ``fidelity``."""
-        label = self.config.design_table.get(design, {}).get("title", design)
+        label = self.config.design_title(design)
         if design not in self.config.designs:
             return Case(fidelity, design, rpm, "not_run", f"design {design!r} is not among the workflow's designs "
                         f"(config designs: {', '.join(self.config.designs)})", label=label)
