@@ -168,8 +168,7 @@ def test_a_roller_may_be_given_by_its_radial_clearance(project_config, make_case
     assert roller.roller_diameter(design) == pytest.approx(0.748, abs=1e-15)
     for fidelity in ("thesis", "corrected"):
         listing = make_case("roller_1", 4000, fidelity)
-        by_clearance = copy.deepcopy(listing)
-        by_clearance["absorber"] = {**design}
+        by_clearance = dataclasses.replace(copy.deepcopy(listing), absorber={**design})
         (a, _), (b, _) = kernel_inputs(listing), kernel_inputs(by_clearance)
         np.testing.assert_allclose(b.coef, a.coef, rtol=1e-12)
         np.testing.assert_allclose(b.dof_inertia, a.dof_inertia, rtol=1e-12)

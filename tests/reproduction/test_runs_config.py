@@ -59,8 +59,8 @@ def test_every_published_block_has_a_run(plan):
 def test_free_end_as_run_is_the_late_window(plan):
     at_1500 = plan.resolve("free_end", "as_run", 1500)
     assert at_1500.path == run_file("thesis", "free_end", 1500, "as_run")
-    assert plan.variants[at_1500.path]["solver"]["t_skip"] == 0.9
-    assert plan.variants[plan.resolve("free_end", "as_run", 5500).path]["solver"]["t_skip"] == 0.8
+    assert plan.variants[at_1500.path].solver["t_skip"] == 0.9
+    assert plan.variants[plan.resolve("free_end", "as_run", 5500).path].solver["t_skip"] == 0.8
     at_6000 = plan.resolve("free_end", "as_run", 6000)
     assert at_6000.status == "unreproducible" and "does not fit" in at_6000.reason
     assert plan.resolve("free_end", "as_printed", 1500).path == run_file("thesis", "free_end", 1500)

@@ -54,7 +54,7 @@ def test_a_job_runs_full_lane_batches_of_one_family_across_speeds_and_designs(ca
     # packed across speeds and designs: the full reproduction has at most 6 kernel families
     specs = {spec_hash(b.spec): b.spec for job in jobs for b in job.plan.batches}
     assert len(specs) <= 6
-    speeds = [{float(cases.cases[f]["rpm"]) for f in b.files} for job in jobs for b in job.plan.batches]
+    speeds = [{float(cases.cases[f].rpm) for f in b.files} for job in jobs for b in job.plan.batches]
     assert max(map(len, speeds)) > 1
     # no lane alone or in a near-empty batch: at least half the kernel's lanes, unless the
     # batch holds every lane of its time base (the ablation's six-lane variants)
@@ -95,8 +95,8 @@ def test_the_job_count_follows_the_cores_and_the_batch_size(cases, jobs):
 def test_a_changed_case_changes_only_its_familys_fingerprint(cases, jobs):
     before = {b.name: b.fingerprint for b in jobs}
     changed = copy.deepcopy(cases.cases)
-    file = next(f for f, c in changed.items() if c["fidelity"] == "corrected" and c["rpm"] == 3000)
-    changed[file]["solver"]["t_skip"] += 0.1
+    file = next(f for f, c in changed.items() if c.fidelity == "corrected" and c.rpm == 3000)
+    changed[file].solver["t_skip"] += 0.1
     after = {b.name: b.fingerprint for b in case_batches(changed, max_cases=64, cores=2)}
     assert {name for name in before if before[name] != after[name]} == {
         job.name for job in jobs if job.name.startswith("simulate_corrected_")}

@@ -8,7 +8,7 @@ from thesis_repro.execution import count_integrations
 def _run(make_case, t_skip: float, pid: int, status: str = "ok", rpm: float = 4000.0) -> dict:
     case = make_case("free_end", rpm)
     case.solver["t_skip"] = t_skip
-    return {"parameters": case, "status": status, "invocation_id": 1, "hostname": "node1", "pid": pid,
+    return {"parameters": case.to_dict(), "status": status, "invocation_id": 1, "hostname": "node1", "pid": pid,
             "slurm_job_id": None, "output_path": f"runs/thesis/free_end/t{t_skip}/{rpm:g}.nc"}
 
 

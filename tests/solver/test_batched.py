@@ -81,10 +81,10 @@ def test_mixed_batch_of_every_design_type_and_speed(config, fidelity):
     speeds = [4000, 1500, 2500, 6000, 3000, 5000, 4500]
     cases = [short(config, d, rpm, fidelity) for d, rpm in zip(designs, speeds, strict=False)]
     incomplete = short(config, "flywheel_1", 2000, fidelity, samples=50)
-    incomplete["solver"]["revolutions"] = 0.05 if fidelity == "thesis" else 0.3   # ends before 50 samples
+    incomplete.solver["revolutions"] = 0.05 if fidelity == "thesis" else 0.3   # ends before 50 samples
     if fidelity == "corrected":
-        incomplete["solver"]["window"] = "after_skip"
-        incomplete["solver"]["t_skip"] = 0.0
+        incomplete.solver["window"] = "after_skip"
+        incomplete.solver["t_skip"] = 0.0
     cases.append(incomplete)
     batches, _ = batch.plan(cases, lanes=8)
     assert len(batches) == 1 and not batches[0].spec.shared_force
@@ -120,7 +120,7 @@ def test_a_diverging_lane_does_not_stop_the_others(config):
     """A lane beyond its amplitude limit is reported diverged at its step; the others run on."""
     cases = [short(config, d, rpm, "thesis", samples=15) for d, rpm in
              (("free_end", 4000), ("ideal_10", 3000), ("roller_1", 5000))]
-    cases[1]["solver"]["amplitude_limit"] = 1e-5    # trips after a few hundred steps
+    cases[1].solver["amplitude_limit"] = 1e-5    # trips after a few hundred steps
     results = simulate_many(cases, lanes=8)
     assert results[1].status == "diverged" and 0 < results[1].n_steps < results[0].n_steps
     assert results[0].status == results[2].status == "ok"
@@ -163,7 +163,7 @@ def test_one_trajectory_many_windows(config):
         case.solver["t_skip"] = t_skip
         cases.append(case)
     other = copy.deepcopy(base)
-    other["solver"].update(window="before_end", revolutions=0.3)   # another window kind, same trajectory
+    other.solver.update(window="before_end", revolutions=0.3)   # another window kind, same trajectory
     cases.append(other)
     batches, _ = batch.plan(cases, lanes=1)
     assert len(batches) == 1 and len(batches[0].lanes) == 1 and len(batches[0].lanes[0].members) == 4
@@ -175,8 +175,8 @@ def test_corrected_windows_of_one_trajectory(config):
     """Corrected: before_end windows of 1 and 2 revolutions and an after_skip window, one lane."""
     base = short(config, "roller_1", 3000, "corrected", samples=8)
     cases = [copy.deepcopy(base) for _ in range(3)]
-    cases[1]["solver"]["revolutions"] = 2
-    cases[2]["solver"].update(window="after_skip", t_skip=0.01)
+    cases[1].solver["revolutions"] = 2
+    cases[2].solver.update(window="after_skip", t_skip=0.01)
     batches, _ = batch.plan(cases, lanes=1)
     assert len(batches[0].lanes) == 1
     for case, result in zip(cases, simulate_many(cases, lanes=1), strict=False):
