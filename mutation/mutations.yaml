@@ -332,7 +332,7 @@
 # ---------------------------------------------------------------- scheduling, tracking, studies
 - id: scheduling-split-by-file
   file: solver/batch.py
-  find: "key = (trajectory_key(item.case), None if start is None else tuple(start.tolist()))"
+  find: "key = (item.case.trajectory_key, None if start is None else tuple(start.tolist()))"
   replace: "key = (index, None if start is None else tuple(start.tolist()))"
   tests: [tests/scheduling/test_batches.py::test_a_job_runs_full_lane_batches_of_one_family_across_speeds_and_designs]
   why: every case its own lane cuts a trajectory's windows apart, so it is integrated once per window
