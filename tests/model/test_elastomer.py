@@ -58,7 +58,7 @@ def test_corrected_elastomer_is_stable_and_bounded(make_case, design, measured):
 ])
 def test_which_listing_quirk_alone_diverges(make_case, switch, stays_unstable):
     case = make_case("elastomer_2", 4000, "corrected")
-    thesis = make_case("elastomer_2", 4000, "thesis")["switches"]
+    thesis = make_case("elastomer_2", 4000, "thesis").switches
     case.switches[switch] = thesis[switch]
     case.solver["revolutions"] = 20
     case.solver["n_samples"] = 512

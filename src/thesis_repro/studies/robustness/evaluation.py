@@ -55,7 +55,7 @@ def perturbed_model(config: Config, study: RobustnessStudy, factors) -> Config:
     """``config`` with the model of the sample ``factors`` (its model parameters applied to the
     case of the study's first design, which re-validates the model)."""
     case = case_config(config, study.designs[0], study.speeds_rpm[0], study.fidelity)
-    return config.with_model(apply_overrides(case, sample_overrides(study, factors, case, absorber=False))["model"])
+    return config.with_model(apply_overrides(case, sample_overrides(study, factors, case, absorber=False)).model)
 
 
 def perturbed_config(model_config: Config, study: RobustnessStudy, factors, design: str) -> Config:
@@ -64,7 +64,7 @@ def perturbed_config(model_config: Config, study: RobustnessStudy, factors, desi
     overrides = sample_overrides(study, factors, case, absorber=True)
     if not overrides:
         return model_config
-    return model_config.with_design_entries({design: apply_overrides(case, overrides)["absorber"]})
+    return model_config.with_design_entries({design: apply_overrides(case, overrides).absorber})
 
 
 def nominal_values(config: Config, study: RobustnessStudy) -> dict[str, float]:
