@@ -18,6 +18,7 @@ import xarray as xr
 from helpers import assert_git_commit
 from thesis_repro.cli.main import EXIT_CONFIG, main
 from thesis_repro.cli.runs.presentation import compare_runs, compare_text
+from thesis_repro.config.case import Case
 from thesis_repro.spectral import case_statistics
 from thesis_repro.storage import tracking
 from thesis_repro.storage.tracking import DB_ENV, INVOCATION_ENV, Store, data_sha256, feeding_runs, file_sha256
@@ -107,7 +108,7 @@ def test_failed_and_diverged_runs_keep_their_error(populated):
     assert diverged["error"].startswith("DivergenceError: ") and "step 12" in diverged["error"]
     assert diverged["output_sha256"] is None and diverged["metrics"] == {}
 
-    run_id = populated.start_run(populated.runs()[0]["parameters"])
+    run_id = populated.start_run(Case.from_dict(populated.runs()[0]["parameters"]))
     populated.fail_run(run_id, KeyboardInterrupt())
     assert populated.run(run_id)["status"] == "failed"
     assert "interrupted" in populated.run(run_id)["error"]
@@ -115,7 +116,7 @@ def test_failed_and_diverged_runs_keep_their_error(populated):
 
 def test_a_running_row_of_a_dead_process_reads_interrupted(populated):
     finished = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
-    run_id = populated.start_run(populated.runs()[0]["parameters"])
+    run_id = populated.start_run(Case.from_dict(populated.runs()[0]["parameters"]))
     assert populated.run(run_id)["status"] == "running"  # this process is alive
     with sqlite3.connect(populated.path) as connection:
         connection.execute("UPDATE runs SET pid = ? WHERE id = ?", (int(finished.stdout), run_id))
