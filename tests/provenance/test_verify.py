@@ -94,7 +94,8 @@ def test_a_missing_checksum_is_reported(small_run, capsys):
 
 def test_the_sample_covers_every_design_type_and_both_fidelities():
     def case(design_type, fidelity, steps, name):
-        config = {"absorber": {"type": design_type}, "fidelity": fidelity}
+        config = {"design": name, "rpm": 3000, "fidelity": fidelity, "absorber": {"type": design_type},
+                  "switches": {}, "solver": {}, "model": {}}  # a case's JSON (what the sample reads of it)
         return Case(name, None, {"status": "ok", "n_steps": steps,
                                  "tracking": {"row": {"config_json": json.dumps(config)}}})
 
