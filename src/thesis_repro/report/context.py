@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.diff.compute import Diff
 from thesis_repro.reproduction.diff.files import read_diff
@@ -33,7 +34,7 @@ class ReportContext:
     ``report``), in the order of ``case_files``.
     """
 
-    config: dict
+    config: Config
     settings: ReportSettings
     diff: Diff
     results: ResultSet
@@ -58,7 +59,7 @@ def run_records(results_dir: Path, case_files) -> tuple[dict, ...]:
     return tuple(read_run_record(path) for path in records if path.is_file())
 
 
-def report_context(config: dict, results_dir: Path | str, settings_file: Path | str | None = None) -> ReportContext:
+def report_context(config: Config, results_dir: Path | str, settings_file: Path | str | None = None) -> ReportContext:
     """The context of a report of the results in ``results_dir`` for the loaded workflow
     ``config``; ``settings_file`` defaults to the config's ``report_settings``
     (:func:`~thesis_repro.studies.settings.report_settings_file`). Raises

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.design_grid import DesignGrid, design_grid
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.comparison import STATISTICS, change_text, compare_runs, csv_number
@@ -163,7 +164,7 @@ def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
     return GridStudy(grid, tuple(config.fidelities), tuple(maps), reasons)
 
 
-def required_grid(config: dict) -> DesignGrid:
+def required_grid(config: Config) -> DesignGrid:
     """The configuration's design grid; ConfigError naming ``design_grid`` when it has none."""
     grid = design_grid(config)
     if grid is None:
@@ -171,7 +172,7 @@ def required_grid(config: dict) -> DesignGrid:
     return grid
 
 
-def write_grid_study(config: dict, results_dir: Path | str, table_output: Path | str,
+def write_grid_study(config: Config, results_dir: Path | str, table_output: Path | str,
                      best_output: Path | str) -> GridStudy:
     """The study of ``config``'s design grid (:func:`grid_study`) from the results in
     ``results_dir``, its table written to ``table_output`` (CSV) and its best designs to
