@@ -20,10 +20,10 @@ rule all:
     input:
         ALL_RUNS,
         ALL_TABLES,
-        DIFF_OUTPUTS,
-        REPORT_OUTPUT,
+        rules.diff.output,
+        rules.report.output,
         STUDY_OUTPUTS,
-        RUN_CRATE,
+        rules.run_crate.output,
     default_target: ROBUSTNESS is None
 
 
@@ -33,5 +33,6 @@ if ROBUSTNESS is not None:  # a robustness study (workflow/rules/robustness.smk)
 
     rule robustness:
         input:
-            ROBUSTNESS_OUTPUTS,
+            rules.robustness_page.output,
+            rules.robustness_outcomes.output,
         default_target: True

@@ -42,10 +42,12 @@ from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.solver.batch import plan
 from thesis_repro.solver.inputs import run_end_time, window_steps
 from thesis_repro.solver.kernel import Spec, spec_hash
-from thesis_repro.storage.layout import run_file
-from thesis_repro.studies.ablation import ablated_switches, ablation_directory, ablation_plan
+from thesis_repro.storage.layout import Layout, run_file
+from thesis_repro.studies.ablation import ablated_switches, ablation_plan
 from thesis_repro.studies.settings import ReportSettings
 
+#: The layout relative to the results directory: how a case file is named.
+RELATIVE = Layout(".")
 #: Cases per job when the configuration does not say (``max_cases_per_job``; the profiles set it).
 DEFAULT_MAX_CASES_PER_JOB = 64
 
@@ -64,7 +66,7 @@ class WorkflowCases(NamedTuple):
 
     def ablation_files(self, switch: str) -> list[str]:
         """The case files of ``switch``'s ablation (relative to the results directory)."""
-        prefix = f"{ablation_directory('', switch).as_posix()}/"
+        prefix = f"{RELATIVE.ablation(switch).results_dir.as_posix()}/"
         return [file for file in self.cases if file.startswith(prefix)]
 
 
@@ -119,7 +121,7 @@ def workflow_cases(config: dict, settings: ReportSettings) -> WorkflowCases:
     for switch in ablated_switches(config, settings):
         _, plan, _ = ablation_plan(config, settings, switch)
         ablation_plans[switch] = plan
-        root = ablation_directory("", switch)
+        root = RELATIVE.ablation(switch).results_dir
         cases.update({(root / file).as_posix(): case for file, case in plan.variants.items()})
     return WorkflowCases(run_plan, ablation_plans, cases)
 

@@ -25,10 +25,10 @@ from thesis_repro.reproduction.band_tables import write_tables
 from thesis_repro.reproduction.diff.compute import compute_diff
 from thesis_repro.reproduction.diff.files import write_diff_reports
 from thesis_repro.reproduction.run_plan.resolution import build_plan
-from thesis_repro.storage.layout import run_file
+from thesis_repro.storage.layout import Layout, run_file
 from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.storage.tracking import Store
-from thesis_repro.studies.ablation import ablation_directory, ablation_plan, write_ablation_diff
+from thesis_repro.studies.ablation import ablation_plan, write_ablation_diff
 from thesis_repro.studies.beyond_thesis import agreement_dataset, campbell_dataset, modes_dataset
 from thesis_repro.studies.elastomer_divergence import write_divergence_evidence
 from thesis_repro.studies.settings import load_report_settings
@@ -85,8 +85,9 @@ def _simulate(small: SmallResults, config: dict, store: Store) -> None:
 def _report_data(small: SmallResults, config: dict, store: Store) -> None:
     settings = load_report_settings(config, small.settings_file)
     _, ablation, _ = ablation_plan(config, settings, ABLATED)
-    root = ablation_directory(small.results, ABLATED)
-    run_cases(list(ablation.variants.values()), [root / path for path in ablation.variants], store=store, records=True)
+    root = Layout(small.results).ablation(ABLATED)
+    run_cases(list(ablation.variants.values()), [root.path(path) for path in ablation.variants], store=store,
+              records=True)
     write_ablation_diff(config, settings, ABLATED, small.results)
     write_divergence_evidence(config, settings.divergence_speeds,
                               small.results / "findings" / "elastomer_divergence.json")

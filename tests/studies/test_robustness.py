@@ -18,6 +18,7 @@ from thesis_repro.errors import ConfigError, StudyRefusedError
 from thesis_repro.jobs.robustness import robustness_outcomes_job
 from thesis_repro.report.robustness_page import build_robustness_page
 from thesis_repro.spectral import THESIS_POINTS
+from thesis_repro.storage.layout import Layout
 from thesis_repro.studies.beyond_thesis import AGREEMENT
 from thesis_repro.studies.conclusions import chapter_five
 from thesis_repro.studies.robustness import evaluation, outcomes, rk4_check, sampling
@@ -205,10 +206,11 @@ def test_outcomes_find_the_flip_and_the_page_renders(tmp_path, study_config):
     totals = first["indices"]["holds"]["parameters"]
     assert totals[study.parameters[0].name]["ST"] > 0.8
     assert all(totals[p.name]["ST"] < 0.05 for p in study.parameters[1:])
-    outcomes.write_outcomes(found, tmp_path / "study" / "robustness.csv", tmp_path / "study" / "robustness.json")
-    assert len((tmp_path / "study" / "robustness.csv").read_text().splitlines()) == len(chapter_five()) + 1
-    json.loads((tmp_path / "study" / "robustness.json").read_text())
-    page = build_robustness_page(study_config, tmp_path / "study" / "robustness.json", tmp_path / "robustness.html")
+    layout = Layout(tmp_path)
+    outcomes.write_outcomes(found, layout.robustness_table, layout.robustness_outcomes)
+    assert len(layout.robustness_table.read_text().splitlines()) == len(chapter_five()) + 1
+    json.loads(layout.robustness_outcomes.read_text())
+    page = build_robustness_page(study_config, tmp_path, layout.robustness_outcomes, tmp_path / "robustness.html")
     html = page.read_text()
     assert "robustness-conclusions" in html and "robustness-bands-roller_9" in html
     assert html.count("<svg") == len(chapter_five()) + len(study.designs) - 1

@@ -11,9 +11,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 from thesis_repro.errors import ConfigError
 from thesis_repro.config.loader import load_workflow_config
 from thesis_repro.scheduling import case_batches, case_steps, max_cases_per_job, parallel_jobs, runtime_minutes, workflow_cases
-from thesis_repro.storage.layout import design_table_paths, record_path
+from thesis_repro.storage.layout import Layout, record_path
 from thesis_repro.storage import tracking
-from thesis_repro.studies.ablation import ABLATION_RUNS_FILE, ablation_files_by_design
+from thesis_repro.studies.ablation import ablation_files_by_design
 from thesis_repro.studies.forensics.cases import forensic_cases
 from thesis_repro.studies.settings import load_report_settings, report_settings_file
 
@@ -30,33 +30,50 @@ except ConfigError as error:
     sys.exit(f"thesis-repro: configuration error: {error}")
 
 RESULTS = SETTINGS.get("results_dir", "results")
+# Every results path of the rules (thesis_repro.storage.layout.Layout): no rule writes one itself.
+LAYOUT = Layout(RESULTS)
 RUN_PLAN = WORKFLOW_CASES.run_plan
 if RUN_PLAN.skipped_line():  # published runs of other fidelities or designs: skipped, not refused
     print(f"thesis-repro: {RUN_PLAN.skipped_line()}", file=sys.stderr)
 
 
+def job_layout():
+    """The results as a job sees them, its rule's ``params.layout``: LAYOUT, or with a default
+    storage provider (--default-storage-provider) the local copy of RESULTS where Snakemake
+    retrieves a job's inputs and writes its outputs. A job is told where the results are; it
+    never works it out from its files. An object, not a parameter Snakemake compares: the
+    results' place is already in every output path."""
+    settings = workflow.storage_settings
+    if settings.default_storage_provider is None:
+        return LAYOUT
+    prefix = settings.default_storage_prefix
+    query = f"{prefix.rstrip('/')}/{os.path.normpath(RESULTS)}" if prefix else os.path.normpath(RESULTS)
+    return Layout(workflow.storage_registry.default_storage_provider.object(query).local_path())
+
+
+JOB_LAYOUT = job_layout()
+
+
 def case_outputs(files):
     """The case files ({rpm}.nc) and then their run records ({rpm}.json) of case files
     relative to RESULTS: what a simulation job writes, every file declared."""
-    case_files = [f"{RESULTS}/{file}" for file in files]
-    return case_files + [str(record_path(file)) for file in case_files]
+    case_files = [LAYOUT.path(file) for file in files]
+    return case_files + [record_path(file) for file in case_files]
 
 
 ALL_RUNS = case_outputs(WORKFLOW_CASES.cases)
 
 
-def table_outputs(fidelity):
-    """Every table file of one fidelity (rows CSV, peaks CSV and NetCDF per design)."""
-    return [str(p) for design in SETTINGS["designs"]
-            for p in design_table_paths(f"{RESULTS}/tables/{fidelity}", design)]
+def table_outputs(fidelity, layout=LAYOUT, designs=SETTINGS["designs"]):
+    """Every table file of one fidelity in ``layout`` (rows CSV, peaks CSV and NetCDF per design)."""
+    return [path for design in designs for path in layout.table(fidelity, design)]
 
 
 def ablation_tables(switch):
     """The runs file and table files the ablation of ``switch`` writes beside its diff."""
     plan = WORKFLOW_CASES.ablation_plans[switch]
-    root = f"{RESULTS}/ablation/{switch}"
-    return [f"{root}/{ABLATION_RUNS_FILE}"] + [str(p) for design in ablation_files_by_design(plan)
-                                                for p in design_table_paths(f"{root}/tables/{plan.fidelity}", design)]
+    ablation = LAYOUT.ablation(switch)
+    return [ablation.runs_file, *table_outputs(plan.fidelity, ablation, ablation_files_by_design(plan))]
 
 wildcard_constraints:
     fidelity="|".join(SETTINGS["fidelities"]),
@@ -87,7 +104,7 @@ onerror:
 def forensics_fingerprint():
     """SHA-256 of results/forensics/summary.json, or "not run": the report rule's param, so that
     the report is rebuilt when the search's findings change without depending on the search."""
-    summary = Path(f"{RESULTS}/forensics/summary.json")
+    summary = LAYOUT.forensics_summary
     return hashlib.sha256(summary.read_bytes()).hexdigest() if summary.is_file() else "not run"
 
 
@@ -108,4 +125,4 @@ def forensic_runtime(paths):
 
 def forensic_records(paths):
     """The run records ({rpm}.json) of forensic case files (relative to results/forensics)."""
-    return [str(record_path(f"{RESULTS}/forensics/{path}")) for path in paths]
+    return [record_path(LAYOUT.forensics(path)) for path in paths]

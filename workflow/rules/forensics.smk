@@ -17,7 +17,6 @@ except ConfigError as error:
     print(f"thesis-repro: no forensic search for this configuration: {error}", file=sys.stderr)
     FORENSIC_SPACES, FORENSIC_JOBS = [], []
 
-FORENSICS_OUTPUTS = [f"{RESULTS}/forensics/{name}" for name in output_files(FORENSIC_SPACES)]
 
 
 # One job per group of whole trajectories (a candidate's window-only variants at one speed stay
@@ -30,14 +29,16 @@ for forensic_index, forensic_paths in enumerate(FORENSIC_JOBS):
             f"forensics_cases_{forensic_index}"
         output:
             forensic_records(forensic_paths),
+        params:
+            layout=JOB_LAYOUT,
         threads: 1
         resources:
             mem_mb=1100,  # as the simulation jobs (simulate.smk): the same case path
             runtime=forensic_runtime(forensic_paths),
         log:
-            f"{RESULTS}/logs/forensics/cases{forensic_index}.log",
+            LAYOUT.log(f"forensics/cases{forensic_index}"),
         benchmark:
-            f"{RESULTS}/benchmarks/forensics_cases/{forensic_index}.tsv"
+            LAYOUT.benchmark(f"forensics_cases/{forensic_index}")
         script:
             "../scripts/forensics_cases.py"
 
@@ -47,19 +48,21 @@ rule forensics_rank:
         [r for paths in FORENSIC_JOBS for r in forensic_records(paths)],
         RUN_PLAN.source,
     output:
-        FORENSICS_OUTPUTS,
+        output_files(LAYOUT, FORENSIC_SPACES),
+    params:
+        layout=JOB_LAYOUT,
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     log:
-        f"{RESULTS}/logs/forensics/rank.log",
+        LAYOUT.log("forensics/rank"),
     benchmark:
-        f"{RESULTS}/benchmarks/forensics_rank.tsv"
+        LAYOUT.benchmark("forensics_rank")
     script:
         "../scripts/forensics_rank.py"
 
 
 rule forensics:
     input:
-        FORENSICS_OUTPUTS,
+        rules.forensics_rank.output,

@@ -10,16 +10,8 @@ from thesis_repro.report.study_page import study_page_file
 # the extra runs cover the designs and speeds the workflow runs (all of them for config/config.yaml)
 ABLATION_SWITCHES = list(WORKFLOW_CASES.ablation_plans)
 TUNED_DESIGNS = REPORT_SETTINGS.tuned_designs(SETTINGS)
-ABLATION_OUTPUTS = [f"{RESULTS}/ablation/{switch}/diff.json" for switch in ABLATION_SWITCHES]
-DIVERGENCE_OUTPUT = f"{RESULTS}/findings/elastomer_divergence.json"
-BEYOND_OUTPUTS = [f"{RESULTS}/beyond/modes.nc", f"{RESULTS}/beyond/campbell.nc", f"{RESULTS}/beyond/agreement.nc",
-                  *(f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]),
-                  *(f"{RESULTS}/beyond/tuning/{design}.nc" for design in TUNED_DESIGNS)]
-REPORT_OUTPUT = str(report_file(SETTINGS))
 # a design grid (config/studies/roller_map.yaml) gets a study page beside the report, with its table
 GRID = design_grid(SETTINGS)
-STUDY_OUTPUTS = [] if GRID is None else [str(study_page_file(SETTINGS)), f"{RESULTS}/study/{GRID.name}.csv",
-                                         f"{RESULTS}/study/{GRID.name}.json"]
 
 wildcard_constraints:
     tuned="|".join(TUNED_DESIGNS) or "^$",
@@ -33,22 +25,23 @@ for switch in ABLATION_SWITCHES:
         name:
             f"ablation_{switch}"
         input:
-            [f"{RESULTS}/{file}" for file in WORKFLOW_CASES.ablation_files(switch)],
+            [LAYOUT.path(file) for file in WORKFLOW_CASES.ablation_files(switch)],
             RUN_PLAN.source,
             REPORT_SETTINGS_FILE,
         output:
             ablation_tables(switch),
-            diff=f"{RESULTS}/ablation/{switch}/diff.json",
+            diff=LAYOUT.ablation(switch).diff_json,
         params:
             switch=switch,
+            layout=JOB_LAYOUT,
         threads: 1
         resources:  # measured 305 MB, 6 s (the longest of 12) (results/benchmarks/, docs/cluster.md)
             mem_mb=1000,
             runtime=5,
         log:
-            f"{RESULTS}/logs/ablation/{switch}.log",
+            LAYOUT.log(f"ablation/{switch}"),
         benchmark:
-            f"{RESULTS}/benchmarks/ablation/{switch}.tsv"
+            LAYOUT.benchmark(f"ablation/{switch}")
         script:
             "../scripts/ablation.py"
 
@@ -57,7 +50,7 @@ rule elastomer_divergence:
     input:
         REPORT_SETTINGS_FILE,
     output:
-        DIVERGENCE_OUTPUT,
+        LAYOUT.divergence,
     params:
         designs=SETTINGS["designs"],
     threads: 1
@@ -65,9 +58,9 @@ rule elastomer_divergence:
         mem_mb=1000,
         runtime=5,
     log:
-        f"{RESULTS}/logs/findings/elastomer_divergence.log",
+        LAYOUT.log("findings/elastomer_divergence"),
     benchmark:
-        f"{RESULTS}/benchmarks/elastomer_divergence.tsv"
+        LAYOUT.benchmark("elastomer_divergence")
     script:
         "../scripts/elastomer_divergence.py"
 
@@ -76,8 +69,8 @@ rule beyond_modes:
     input:
         REPORT_SETTINGS_FILE,
     output:
-        modes=f"{RESULTS}/beyond/modes.nc",
-        campbell=f"{RESULTS}/beyond/campbell.nc",
+        modes=LAYOUT.modes,
+        campbell=LAYOUT.campbell,
     params:
         designs=SETTINGS["designs"],  # re-run when the workflow's designs change
     threads: 1
@@ -85,9 +78,9 @@ rule beyond_modes:
         mem_mb=1000,
         runtime=5,
     log:
-        f"{RESULTS}/logs/beyond/modes.log",
+        LAYOUT.log("beyond/modes"),
     benchmark:
-        f"{RESULTS}/benchmarks/beyond_modes.tsv"
+        LAYOUT.benchmark("beyond_modes")
     script:
         "../scripts/beyond_modes.py"
 
@@ -96,17 +89,18 @@ rule beyond_agreement:
     input:
         table_outputs("corrected") if "corrected" in SETTINGS["fidelities"] else [],
     output:
-        f"{RESULTS}/beyond/agreement.nc",
+        LAYOUT.agreement,
     params:
         designs=SETTINGS["designs"],
+        layout=JOB_LAYOUT,
     threads: 1
     resources:  # measured 504 MB, 7 s (results/benchmarks/, docs/cluster.md)
         mem_mb=1100,
         runtime=5,
     log:
-        f"{RESULTS}/logs/beyond/agreement.log",
+        LAYOUT.log("beyond/agreement"),
     benchmark:
-        f"{RESULTS}/benchmarks/beyond_agreement.tsv"
+        LAYOUT.benchmark("beyond_agreement")
     script:
         "../scripts/beyond_agreement.py"
 
@@ -117,7 +111,7 @@ rule beyond_sweep:
     input:
         REPORT_SETTINGS_FILE,
     output:
-        [f"{RESULTS}/beyond/sweep/{design}.nc" for design in SETTINGS["designs"]],
+        [LAYOUT.sweep(design) for design in SETTINGS["designs"]],
     params:
         designs=SETTINGS["designs"],
     threads: 1
@@ -125,9 +119,9 @@ rule beyond_sweep:
         mem_mb=1200,
         runtime=5,
     log:
-        f"{RESULTS}/logs/beyond/sweep.log",
+        LAYOUT.log("beyond/sweep"),
     benchmark:
-        f"{RESULTS}/benchmarks/beyond_sweep.tsv"
+        LAYOUT.benchmark("beyond_sweep")
     script:
         "../scripts/beyond_sweep.py"
 
@@ -136,35 +130,37 @@ rule beyond_tuning:
     input:
         REPORT_SETTINGS_FILE,
     output:
-        f"{RESULTS}/beyond/tuning/{{tuned}}.nc",
+        LAYOUT.tuning("{tuned}"),
     threads: 1
     resources:  # measured 565 MB, 82 s (the longest of 3) (results/benchmarks/, docs/cluster.md)
         mem_mb=1100,
         runtime=10,
     log:
-        f"{RESULTS}/logs/beyond/tuning/{{tuned}}.log",
+        LAYOUT.log("beyond/tuning/{tuned}"),
     benchmark:
-        f"{RESULTS}/benchmarks/beyond_tuning/{{tuned}}.tsv"
+        LAYOUT.benchmark("beyond_tuning/{tuned}")
     script:
         "../scripts/beyond_tuning.py"
 
 
 rule report:
     input:
-        ALL_TABLES,
-        ALL_RUNS,  # every case file and its run record: the spectra, the status, the kernel speed of the findings
-        [path for switch in ABLATION_SWITCHES for path in ablation_tables(switch)],
-        DIFF_OUTPUTS[0],
-        ABLATION_OUTPUTS,
-        DIVERGENCE_OUTPUT,
-        BEYOND_OUTPUTS,
-        REPORT_SETTINGS_FILE,
-        template_files(),
-        diff_json=DIFF_OUTPUTS[1],
+        tables=ALL_TABLES,
+        runs=ALL_RUNS,  # every case file and its run record: the spectra, the status, the kernel speed of the findings
+        ablation_tables=[path for switch in ABLATION_SWITCHES for path in ablation_tables(switch)],
+        diff_markdown=rules.diff.output.markdown,
+        ablation_diffs=[getattr(rules, f"ablation_{switch}").output.diff for switch in ABLATION_SWITCHES],
+        divergence=rules.elastomer_divergence.output,
+        beyond=[*rules.beyond_modes.output, *rules.beyond_agreement.output, *rules.beyond_sweep.output,
+                *(LAYOUT.tuning(design) for design in TUNED_DESIGNS)],
+        settings=REPORT_SETTINGS_FILE,
+        templates=template_files(),
+        diff_json=rules.diff.output.json,
     output:
-        REPORT_OUTPUT,
+        report_file(SETTINGS),
     params:
         designs=SETTINGS["designs"],
+        layout=JOB_LAYOUT,
         # the forensic search's findings when it has been run (`snakemake forensics`): a param,
         # not an input, so that the default target never schedules the search (forensics.smk)
         forensics=lambda wildcards: forensics_fingerprint(),
@@ -173,9 +169,9 @@ rule report:
         mem_mb=1000,
         runtime=5,
     log:
-        f"{RESULTS}/logs/report.log",
+        LAYOUT.log("report"),
     benchmark:
-        f"{RESULTS}/benchmarks/report.tsv"
+        LAYOUT.benchmark("report")
     script:
         "../scripts/report.py"
 
@@ -186,20 +182,25 @@ if GRID is not None:
         input:
             ALL_TABLES,
             # the run records of the compared plain runs say why a case has no value
-            [str(record_path(f"{RESULTS}/{run_file(f, d, rpm)}")) for f in SETTINGS["fidelities"]
+            [record_path(LAYOUT.run(f, d, rpm)) for f in SETTINGS["fidelities"]
              for d in [GRID.baseline, *GRID.designs] for rpm in SETTINGS["speeds_rpm"]],
             template_files(),
         output:
-            page=STUDY_OUTPUTS[0],
-            table=STUDY_OUTPUTS[1],
-            best=STUDY_OUTPUTS[2],
+            page=study_page_file(SETTINGS),
+            table=LAYOUT.grid_table(GRID.name),
+            best=LAYOUT.grid_best(GRID.name),
+        params:
+            layout=JOB_LAYOUT,
         threads: 1
         resources:  # measured 299 MB, 4 s for a 2 x 2 grid (results/benchmarks/, docs/cluster.md)
             mem_mb=1000,
             runtime=5,
         log:
-            f"{RESULTS}/logs/study_page.log",
+            LAYOUT.log("study_page"),
         benchmark:
-            f"{RESULTS}/benchmarks/study_page.tsv"
+            LAYOUT.benchmark("study_page")
         script:
             "../scripts/study_page.py"
+
+# the outputs of the default target's studies: a design grid's study page with its table and best designs
+STUDY_OUTPUTS = [] if GRID is None else rules.study_page.output

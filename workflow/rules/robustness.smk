@@ -8,8 +8,6 @@ import math
 
 from thesis_repro.config.robustness import robustness_study
 from thesis_repro.report.robustness_page import robustness_page_file
-from thesis_repro.storage.layout import (ROBUSTNESS_OUTCOMES, ROBUSTNESS_RK4_FILE, ROBUSTNESS_TABLE,
-                                         robustness_evaluation_file)
 
 try:
     ROBUSTNESS = robustness_study(SETTINGS)  # its cross-field checks, before any job
@@ -21,13 +19,9 @@ except ConfigError as error:
 ROBUSTNESS_SECONDS_PER_SAMPLE = 15.0
 
 if ROBUSTNESS is not None:
-    ROBUSTNESS_EVALUATIONS = [f"{RESULTS}/{robustness_evaluation_file(job)}" for job in range(ROBUSTNESS.jobs)]
-    ROBUSTNESS_OUTPUTS = [str(robustness_page_file(SETTINGS)), f"{RESULTS}/{ROBUSTNESS_TABLE}",
-                          f"{RESULTS}/{ROBUSTNESS_OUTCOMES}"]
-
     rule robustness_evaluation:
         output:
-            f"{RESULTS}/study/robustness/evaluation_{{job}}.nc",
+            LAYOUT.robustness_evaluation("{job}"),
         params:
             job=lambda wildcards: int(wildcards.job),
             # re-run when what the evaluation depends on changes (not the RK4 check's settings)
@@ -39,15 +33,15 @@ if ROBUSTNESS is not None:
             mem_mb=1000,
             runtime=math.ceil(ROBUSTNESS.n_samples / ROBUSTNESS.jobs * ROBUSTNESS_SECONDS_PER_SAMPLE / 60) + 2,
         log:
-            f"{RESULTS}/logs/robustness/evaluation_{{job}}.log",
+            LAYOUT.log("robustness/evaluation_{job}"),
         benchmark:
-            f"{RESULTS}/benchmarks/robustness/evaluation_{{job}}.tsv"
+            LAYOUT.benchmark("robustness/evaluation_{job}")
         script:
             "../scripts/robustness_evaluation.py"
 
     rule robustness_rk4:
         output:
-            f"{RESULTS}/{ROBUSTNESS_RK4_FILE}",
+            check=LAYOUT.robustness_rk4,
         params:
             study={k: v for k, v in SETTINGS["robustness"].items() if k in ("fidelity", "sampler", "parameters",
                                                                            "rk4_check")},
@@ -56,43 +50,45 @@ if ROBUSTNESS is not None:
             mem_mb=1500,
             runtime=30,
         log:
-            f"{RESULTS}/logs/robustness/rk4_check.log",
+            LAYOUT.log("robustness/rk4_check"),
         benchmark:
-            f"{RESULTS}/benchmarks/robustness/rk4_check.tsv"
+            LAYOUT.benchmark("robustness/rk4_check")
         script:
             "../scripts/robustness_rk4.py"
 
     rule robustness_outcomes:
         input:
-            evaluations=ROBUSTNESS_EVALUATIONS,
-            rk4=f"{RESULTS}/{ROBUSTNESS_RK4_FILE}",
+            evaluations=[LAYOUT.robustness_evaluation(job) for job in range(ROBUSTNESS.jobs)],
+            rk4=rules.robustness_rk4.output.check,
         output:
-            table=ROBUSTNESS_OUTPUTS[1],
-            outcomes=ROBUSTNESS_OUTPUTS[2],
+            table=LAYOUT.robustness_table,
+            outcomes=LAYOUT.robustness_outcomes,
         threads: 1
         resources:
             mem_mb=1000,
             runtime=5,
         log:
-            f"{RESULTS}/logs/robustness/outcomes.log",
+            LAYOUT.log("robustness/outcomes"),
         benchmark:
-            f"{RESULTS}/benchmarks/robustness/outcomes.tsv"
+            LAYOUT.benchmark("robustness/outcomes")
         script:
             "../scripts/robustness_outcomes.py"
 
     rule robustness_page:
         input:
-            outcomes=ROBUSTNESS_OUTPUTS[2],
+            outcomes=rules.robustness_outcomes.output.outcomes,
             templates=template_files(),
         output:
-            ROBUSTNESS_OUTPUTS[0],
+            page=robustness_page_file(SETTINGS),
+        params:
+            layout=JOB_LAYOUT,
         threads: 1
         resources:
             mem_mb=1000,
             runtime=5,
         log:
-            f"{RESULTS}/logs/robustness/page.log",
+            LAYOUT.log("robustness/page"),
         benchmark:
-            f"{RESULTS}/benchmarks/robustness/page.tsv"
+            LAYOUT.benchmark("robustness/page")
         script:
             "../scripts/robustness_page.py"

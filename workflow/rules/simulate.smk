@@ -27,8 +27,8 @@ for batch in CASE_BATCHES:
             # the job's RK4 step bound at 2 µs/step (3x the measured 0.67) + 60 s start-up
             runtime=batch_runtime_minutes(batch),
         log:
-            f"{RESULTS}/logs/simulate/{batch.name}.log",
+            LAYOUT.log(f"simulate/{batch.name}"),
         benchmark:
-            f"{RESULTS}/benchmarks/simulate/{batch.name}.tsv"
+            LAYOUT.benchmark(f"simulate/{batch.name}")
         script:
             "../scripts/simulate.py"

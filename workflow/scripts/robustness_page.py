@@ -1,4 +1,5 @@
 """Snakemake wrapper: the robustness study's page (thesis_repro.jobs.pages.robustness_page_job)."""
 from thesis_repro.jobs.pages import robustness_page_job
 
-robustness_page_job(snakemake.config, snakemake.input.outcomes, snakemake.output[0], snakemake.log[0])
+robustness_page_job(snakemake.config, snakemake.params.layout, snakemake.input.outcomes, snakemake.output.page,
+                    snakemake.log[0])

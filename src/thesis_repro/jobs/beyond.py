@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 
 from thesis_repro.jobs.guard import configurations, guarded_job
-from thesis_repro.storage.layout import AGREEMENT_FILE, results_root
+from thesis_repro.storage.layout import Layout
 from thesis_repro.storage.netcdf import write_atomic
 from thesis_repro.studies.beyond_thesis import (
     agreement_dataset,
@@ -46,14 +46,13 @@ def modes_job(snakemake_config: dict, modes_output: str, campbell_output: str, l
     guarded_job(log_path, work)
 
 
-def agreement_job(snakemake_config: dict, output: str, log_path: str) -> None:
-    """RK4 against the exact steady state for every corrected workflow run; ``output`` is
-    ``{results}/beyond/agreement.nc`` (the results directory is found from it)."""
+def agreement_job(snakemake_config: dict, layout: Layout, output: str, log_path: str) -> None:
+    """RK4 against the exact steady state for every corrected workflow run of the results in
+    ``layout``, written to ``output`` (its ``beyond/agreement.nc``)."""
 
     def work():
         config, _ = configurations(snakemake_config)
-        results_dir = results_root(output, AGREEMENT_FILE)
-        write_atomic(agreement_dataset(config, results_dir, config["designs"]), output)
+        write_atomic(agreement_dataset(config, layout.results_dir, config["designs"]), output)
         logger.info("wrote %s", output)
 
     guarded_job(log_path, work)

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from thesis_repro.storage.layout import CRATE_METADATA
+
 #: The repository root of a checkout (src/thesis_repro/provenance/ → the root, where the
 #: Snakefile is); an installed wheel has none.
 REPOSITORY_ROOT = Path(__file__).resolve().parents[3]
@@ -41,8 +43,8 @@ WORKFLOW_RUN_CRATE = "https://w3id.org/ro/wfrun/workflow/0.5"
 PROVENANCE_RUN_CRATE = "https://w3id.org/ro/wfrun/provenance/0.5"
 #: The Bioschemas ComputationalWorkflow profile the main workflow follows (Workflow RO-Crate SHOULD).
 BIOSCHEMAS_WORKFLOW = "https://bioschemas.org/profiles/ComputationalWorkflow/1.0-RELEASE"
-#: The crates' metadata file name.
-METADATA_FILE = "ro-crate-metadata.json"
+#: The crates' metadata file name (the repository's, and the run crate's in the results directory).
+METADATA_FILE = CRATE_METADATA
 
 
 def repository_file(relative: str) -> Path:

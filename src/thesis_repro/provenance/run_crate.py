@@ -32,9 +32,8 @@ from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance import project
 from thesis_repro.provenance.hashing import FileDigest, digests
 from thesis_repro.provenance.snakemake_jobs import Job, workflow_jobs
-from thesis_repro.storage.layout import DIFF_JSON
-from thesis_repro.storage.tracking.records import INVOCATIONS_DIR, run_record_files
-from thesis_repro.storage.tracking.store import DB_FILE_NAME
+from thesis_repro.storage.layout import TRACKING_STORE, Layout
+from thesis_repro.storage.tracking.records import run_record_files
 
 #: The actionStatus of a finished job (Process Run Crate: the schema.org IRI as a string).
 COMPLETED = "http://schema.org/CompletedActionStatus"
@@ -47,7 +46,7 @@ README_FILE = "README.md"
 RO_CRATE_VERSION = "1.1"
 #: Files of a results directory that are not outputs of the run: the tracking store (rebuilt
 #: from the run records, and written again when the workflow ends) and the invocation records.
-NOT_OUTPUTS = (DB_FILE_NAME, f"{DB_FILE_NAME}-wal", f"{DB_FILE_NAME}-shm", project.METADATA_FILE,
+NOT_OUTPUTS = (TRACKING_STORE, f"{TRACKING_STORE}-wal", f"{TRACKING_STORE}-shm", project.METADATA_FILE,
                "ro-crate-preview.html", "README.md")
 
 
@@ -69,11 +68,13 @@ class RunSummary(NamedTuple):
 
 def latest_invocation(results_dir: Path) -> dict:
     """The last workflow invocation recorded for ``results_dir`` (its invocation record)."""
-    records = sorted((results_dir / INVOCATIONS_DIR).glob("*.json"),
+    invocations = Layout(results_dir).invocations_dir
+    records = sorted(invocations.glob("*.json"),
                      key=lambda p: int(p.stem) if p.stem.isdigit() else 0)
     if not records:
-        raise ProvenanceError(f"{results_dir}: no workflow invocation recorded ({INVOCATIONS_DIR}/ is empty or "
-                              f"missing): not the results directory of a `snakemake -j2` run")
+        raise ProvenanceError(f"{results_dir}: no workflow invocation recorded "
+                              f"({invocations.relative_to(results_dir)}/ is empty or missing): not the results "
+                              f"directory of a `snakemake -j2` run")
     return json.loads(records[-1].read_text())
 
 
@@ -91,12 +92,13 @@ def output_files(results_dir: Path, skip: tuple[str, ...] = ()) -> list[Path]:
     """Every file of the results directory that the run wrote (sorted), without the tracking
     store, the invocation records, a crate's own files and ``skip`` (relative paths)."""
     skipped = set(NOT_OUTPUTS) | set(skip)
+    invocations = Layout(results_dir).invocations_dir
     files = []
     for path in sorted(results_dir.rglob("*")):
         relative = path.relative_to(results_dir)
         if not path.is_file() or relative.as_posix() in skipped or relative.name.startswith("."):
             continue
-        if relative.parts[0] == WORKFLOW_FOLDER or relative.as_posix().startswith(INVOCATIONS_DIR.as_posix()):
+        if relative.parts[0] == WORKFLOW_FOLDER or path.is_relative_to(invocations):
             continue
         files.append(path)
     return files
@@ -113,7 +115,7 @@ def _cases_by_file(results_dir: Path) -> dict[str, dict]:
 
 
 def _diff_summary(results_dir: Path) -> str:
-    diff = results_dir / DIFF_JSON
+    diff = Layout(results_dir).diff_json
     if not diff.is_file():
         return "no diff (the run did not compute results/diff.json)"
     document = json.loads(diff.read_text())
@@ -220,7 +222,7 @@ def build_run_crate(results_dir: Path | str, output: Path | str | None = None, i
     account name); ``skip``: output files (relative) to leave out, e.g. the crate job's own log.
     """
     results_dir = Path(results_dir).resolve()
-    if not (results_dir / "runs").is_dir():
+    if not Layout(results_dir).runs_root.is_dir():
         raise ProvenanceError(f"{results_dir}: not a results directory of thesis-repro (no runs/ folder; run "
                               f"`snakemake -j2` first)")
     invocation = latest_invocation(results_dir)

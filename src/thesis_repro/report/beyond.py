@@ -41,13 +41,13 @@ def _skipped(data: xr.Dataset | None) -> list[Text]:
 
 
 class Beyond:
-    """Builds the subsections from ``{results}/beyond`` (the results of ``context``)."""
+    """Builds the subsections from the analyses beyond the thesis (``beyond/`` in the results of ``context``)."""
 
     def __init__(self, context: ReportContext):
         results, reference = context.results, context.settings.reference
         self.results = results
         self.reference = reference
-        self.directory = results.results_dir / "beyond"
+        self.layout = results.layout
         self.config = results.config
 
     def _title(self, design: str) -> str:
@@ -57,7 +57,7 @@ class Beyond:
 
     def modes(self) -> Section:
         """Natural frequencies [Hz] and damping ratios of every design, mode shapes of the first."""
-        path = self.directory / "modes.nc"
+        path = self.layout.modes
         data = _open(path)
         if data is None:
             return Section("beyond-modes", "Natural frequencies and mode shapes", [_missing(path)])
@@ -81,7 +81,7 @@ class Beyond:
     def campbell(self) -> Section:
         """The Campbell diagram [Hz against rev/min] with the thesis's and the literature's values, the
         critical speeds, and the sentence on the thesis's 374.53 Hz."""
-        path = self.directory / "campbell.nc"
+        path = self.layout.campbell
         data = _open(path)
         if data is None:
             return Section("beyond-campbell", "Campbell diagram", [_missing(path)])
@@ -126,7 +126,7 @@ class Beyond:
 
     def agreement(self) -> Section:
         """RK4 against the exact steady state: the largest relative difference per design and statistic."""
-        path = self.directory / "agreement.nc"
+        path = self.layout.agreement
         data = _open(path)
         if data is None or data.sizes.get("case", 0) == 0:
             blocks = [_missing(path)] if data is None else [text("No corrected-fidelity RK4 run to compare."),
@@ -157,7 +157,7 @@ class Beyond:
     def sweep(self) -> Section:
         """The dense sweep of the band sums [in] with the RK4 runs, order tracking and waterfall."""
         designs = list(self.config["designs"])
-        found = {d: _open(self.directory / "sweep" / f"{d}.nc") for d in designs}
+        found = {d: _open(self.layout.sweep(d)) for d in designs}
         missing = [d for d, data in found.items() if data is None]
         blocks = [text("Not computed yet: the sweeps of {} (run <code>snakemake -j2</code>).", ", ".join(missing))
                   ] if missing else []
@@ -204,7 +204,7 @@ class Beyond:
     def tuning(self, designs: list[str], tuned: list[str]) -> Section:
         """The tuned absorbers: ``designs`` are the tuning designs of the report configuration,
         ``tuned`` those the workflow runs (and so tunes)."""
-        found = {d: _open(self.directory / "tuning" / f"{d}.nc") for d in tuned}
+        found = {d: _open(self.layout.tuning(d)) for d in tuned}
         rows, sentences, groups, series = [], [], [], {}
         for design in designs:
             if design not in tuned:

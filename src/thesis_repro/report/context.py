@@ -16,7 +16,7 @@ from thesis_repro.reproduction.diff.compute import Diff
 from thesis_repro.reproduction.diff.files import read_diff
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan.resolution import build_plan
-from thesis_repro.storage.layout import DIFF_JSON, record_path
+from thesis_repro.storage.layout import Layout, record_path
 from thesis_repro.storage.run_records import read_run_record
 from thesis_repro.studies.settings import ReportSettings, load_report_settings
 
@@ -46,15 +46,16 @@ class ReportContext:
         return self.results.results_dir
 
 
-def _case_files(results: ResultSet, results_dir: Path) -> list[str]:
+def _case_files(results: ResultSet) -> list[str]:
     files = results.case_files()
-    files += sorted(str(p.relative_to(results_dir)) for p in (results_dir / "ablation").glob("*/runs/**/*.nc"))
+    ablation_files = results.layout.ablation_root.glob("*/runs/**/*.nc")
+    files += sorted(str(p.relative_to(results.results_dir)) for p in ablation_files)
     return files
 
 
 def run_records(results_dir: Path, case_files) -> tuple[dict, ...]:
     """The run records beside ``case_files`` (relative to ``results_dir``) that exist."""
-    records = [record_path(results_dir / file) for file in case_files]
+    records = [record_path(Layout(results_dir).path(file)) for file in case_files]
     return tuple(read_run_record(path) for path in records if path.is_file())
 
 
@@ -64,13 +65,13 @@ def report_context(config: dict, results_dir: Path | str, settings_file: Path | 
     (:func:`~thesis_repro.studies.settings.report_settings_file`). Raises
     :class:`~thesis_repro.errors.ConfigError` if the results directory has no computed tables
     or a configuration is invalid."""
-    results_dir = Path(results_dir)
-    if not (results_dir / "tables").is_dir() or not (results_dir / DIFF_JSON).is_file():
-        raise ConfigError(f"{results_dir}: no computed results (no tables/ directory or no {DIFF_JSON}): run "
-                          f"`snakemake -j2` first, or pass --results DIR")
+    results_dir, layout = Path(results_dir), Layout(results_dir)
+    if not layout.tables_root.is_dir() or not layout.diff_json.is_file():
+        raise ConfigError(f"{results_dir}: no computed results (no {layout.tables_root} directory or no "
+                          f"{layout.diff_json}): run `snakemake -j2` first, or pass --results DIR")
     settings = load_report_settings(config, settings_file)
     plan = build_plan(config)
-    diff = read_diff(results_dir / DIFF_JSON, plan)  # as the diff rule wrote it
+    diff = read_diff(layout.diff_json, plan)  # as the diff rule wrote it
     results = ResultSet(config, results_dir, plan)
-    case_files = tuple(_case_files(results, results_dir))
+    case_files = tuple(_case_files(results))
     return ReportContext(config, settings, diff, results, case_files, run_records(results_dir, case_files))

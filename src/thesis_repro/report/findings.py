@@ -211,7 +211,7 @@ class Findings:
 
     def divergence(self) -> list:
         """The printed elastomer program's divergence and the RK4 stability of its machine."""
-        path = self.results.results_dir / "findings" / "elastomer_divergence.json"
+        path = self.results.layout.divergence
         if not path.is_file():
             return [text(f"Elastomer divergence evidence: {NOT_COMPUTED}.")]
         evidence = json.loads(path.read_text())

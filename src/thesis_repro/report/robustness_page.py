@@ -169,13 +169,14 @@ def robustness_sections(config: dict, outcomes: dict, report_link: str) -> list[
             Section("robustness-bands", "Response bands", bands)]
 
 
-def build_robustness_page(config: dict, outcomes_file: Path | str, output: Path | str) -> Path:
-    """Write the page of the outcomes in ``outcomes_file`` (``robustness.json``) to ``output``
-    (atomically)."""
+def build_robustness_page(config: dict, results_dir: Path | str, outcomes_file: Path | str,
+                          output: Path | str) -> Path:
+    """Write the page of the outcomes in ``outcomes_file`` (``robustness.json`` of the results in
+    ``results_dir``) to ``output`` (atomically)."""
     outcomes = json.loads(Path(outcomes_file).read_text())
     output = Path(output)
     link = Path(os.path.relpath(report_file(config).resolve(), output.resolve().parent)).as_posix()
-    results_dir = Path(outcomes_file).resolve().parent.parent
+    results_dir = Path(results_dir).resolve()
     title = "Robustness: do the conclusions survive an uncertain model?"
     lead = Markup(text("The conclusions of W. S. Pope (1997) that the report checks, evaluated over an uncertain "
                        "model: the probability that each holds, the factors it is sensitive to and the factors "

@@ -30,7 +30,7 @@ import xarray as xr
 from thesis_repro.errors import StatisticsError
 from thesis_repro.spectral import THESIS_POINTS, band_peaks, file_window_analysis, window_statistics
 from thesis_repro.storage.atomic import write_text_atomic
-from thesis_repro.storage.layout import design_table_paths, record_path
+from thesis_repro.storage.layout import Layout, design_table_paths, record_path
 from thesis_repro.storage.netcdf import cf_attributes, write_atomic
 from thesis_repro.storage.run_records import read_run_record
 
@@ -258,11 +258,11 @@ def read_peaks(path: Path | str) -> dict[tuple[str, int], list[tuple[float, floa
     return peaks
 
 
-def _case_statistics(results_dir: Path, file: str) -> RunStatistics:
+def _case_statistics(layout: Layout, file: str) -> RunStatistics:
     """The statistics of case ``file``: from its run record when the simulation job that
     wrote the case file put them there (for the case file's configuration hash), else
     computed from the case file."""
-    record_file = record_path(results_dir / file)
+    record_file = record_path(layout.path(file))
     if record_file.is_file():
         try:
             record = read_run_record(record_file)
@@ -271,7 +271,7 @@ def _case_statistics(results_dir: Path, file: str) -> RunStatistics:
         statistics = statistics_from_record(record, file)
         if statistics is not None and statistics.config_hash == record.get("config_hash"):
             return statistics
-    return run_statistics(results_dir / file, file=file)
+    return run_statistics(layout.path(file), file=file)
 
 
 def write_tables(results_dir: Path | str, fidelity: str, files_by_design: dict[str, list[str]]) -> list[Path]:
@@ -283,9 +283,9 @@ def write_tables(results_dir: Path | str, fidelity: str, files_by_design: dict[s
     numbers, without reading the case file again), else from its case file. Returns every
     path written.
     """
-    results_dir = Path(results_dir)
+    layout = Layout(results_dir)
     written: list[Path] = []
     for design, files in files_by_design.items():
-        cases = [_case_statistics(results_dir, file) for file in files]
-        written.extend(write_design_table(cases, results_dir / "tables" / fidelity, design))
+        cases = [_case_statistics(layout, file) for file in files]
+        written.extend(write_design_table(cases, layout.tables_dir(fidelity), design))
     return written

@@ -34,7 +34,7 @@ from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.diff.markdown import percent
 from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.spectral import THESIS_POINTS
-from thesis_repro.storage.layout import display_path, rpm_label
+from thesis_repro.storage.layout import Layout, display_path, rpm_label
 
 #: The design the others are compared with unless another is named.
 DEFAULT_BASELINE = "free_end"
@@ -298,7 +298,7 @@ def held_design_entry(results_dir: Path | str, fidelity: str, design: str) -> tu
     """The design entry (``type`` and parameters) ``design``'s case files of ``fidelity`` in
     ``results_dir`` were computed with, and the case file it was read from; ``None`` if the
     results hold no case file of it (``runs/{fidelity}/{design}/*.nc``)."""
-    for path in sorted((Path(results_dir) / "runs" / fidelity / design).glob("*.nc")):
+    for path in sorted(Layout(results_dir).runs_dir(fidelity, design).glob("*.nc")):
         with xr.open_dataset(path) as dataset:
             text = dataset.attrs.get("config_json")
         if text is not None:
@@ -334,8 +334,8 @@ def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, 
     ``fidelity`` at every workflow speed (within ``speed_range`` [rev/min] if given)."""
     config = results.config
     check_request(config, designs, baseline, fidelity, points, speed_range)
-    if not (results.results_dir / "tables" / fidelity).is_dir():
-        raise ConfigError(f"no computed results in {results.results_dir / 'tables' / fidelity}: run `snakemake -j2` "
+    if not results.layout.tables_dir(fidelity).is_dir():
+        raise ConfigError(f"no computed results in {results.layout.tables_dir(fidelity)}: run `snakemake -j2` "
                           f"first (or pass --results DIR)")
     rows = []
     speeds = sorted(r for r in config["speeds_rpm"] if _in_range(r, speed_range))
@@ -358,15 +358,10 @@ def compare_runs(results: ResultSet, designs, baseline: str = DEFAULT_BASELINE, 
                             None if speed_range is None else tuple(speed_range), tuple(rows), _titles(config))
 
 
-def sweep_file(results_dir: Path | str, design: str) -> Path:
-    """``{results}/beyond/sweep/{design}.nc``, the dense sweep the workflow writes (rule beyond_sweep)."""
-    return Path(results_dir) / "beyond" / "sweep" / f"{design}.nc"
-
-
 def read_sweep(results_dir: Path | str, design: str) -> tuple[xr.Dataset | None, str]:
     """The dense sweep of ``design`` (loaded), or ``None`` and the reason it is not available
     (not computed, or skipped by the workflow: e.g. a rigid-body mode)."""
-    path = sweep_file(results_dir, design)
+    path = Layout(results_dir).sweep(design)  # the dense sweep the workflow writes (rule beyond_sweep)
     if not path.is_file():
         return None, f"{display_path(path, results_dir)}: not computed (run snakemake)"
     with xr.open_dataset(path) as dataset:
@@ -391,7 +386,7 @@ def compare_sweeps(config: dict, results_dir: Path | str, designs, baseline: str
             unavailable[design] = reason
             continue
         if not np.array_equal(dataset["rpm"].values, grid):
-            raise ConfigError(f"{display_path(sweep_file(results_dir, design), results_dir)}: its speed grid differs "
+            raise ConfigError(f"{display_path(Layout(results_dir).sweep(design), results_dir)}: its speed grid differs "
                               f"from {baseline}'s; "
                               f"re-run snakemake")
         for i, rpm in enumerate(grid):

@@ -22,7 +22,7 @@ import xarray as xr
 from thesis_repro.config.case import case_config, config_hash
 from thesis_repro.reproduction.band_tables import read_peaks, read_rows
 from thesis_repro.reproduction.run_plan.plan import RunPlan
-from thesis_repro.storage.layout import design_table_paths, record_path, rpm_label, run_file
+from thesis_repro.storage.layout import Layout, record_path, rpm_label, run_file
 from thesis_repro.storage.run_records import read_run_record
 
 #: Statuses of a case that has statistics.
@@ -78,6 +78,7 @@ class ResultSet:
     def __init__(self, config: dict, results_dir: Path | str, plan: RunPlan):
         self.config = config
         self.results_dir = Path(results_dir)
+        self.layout = Layout(self.results_dir)
         self.plan = plan
         self._rows: dict[tuple[str, str], dict | None] = {}
         self._peaks: dict[tuple[str, str], dict] = {}
@@ -88,7 +89,7 @@ class ResultSet:
         """The rows of ``design``'s table of ``fidelity`` by file (None if not computed)."""
         key = (fidelity, design)
         if key not in self._rows:
-            rows_path, peaks_path, _ = design_table_paths(self.results_dir / "tables" / fidelity, design)
+            rows_path, peaks_path, _ = self.layout.table(fidelity, design)
             self._rows[key] = read_rows(rows_path) if rows_path.is_file() else None
             self._peaks[key] = read_peaks(peaks_path) if peaks_path.is_file() else {}
         return self._rows[key]
@@ -111,7 +112,7 @@ class ResultSet:
             return Case(fidelity, design, rpm, "stale", f"{file} was computed from another configuration; "
                         f"re-run snakemake", file, label=label)
         if row["status"] != OK:
-            return Case(fidelity, design, rpm, row["status"], record_reason(self.results_dir / file, row["status"]),
+            return Case(fidelity, design, rpm, row["status"], record_reason(self.layout.path(file), row["status"]),
                         file, label=label)
         statistics = {k: row[k] for k in ("sum_10", "max_10", "sum_19", "max_19")}
         return Case(fidelity, design, rpm, OK, "", file, statistics, label)
@@ -146,7 +147,7 @@ class ResultSet:
     def divergence(self, fidelity: str, design: str, rpm: float) -> str | None:
         """The error of the plain run of ``design`` at ``rpm`` if its run record says it
         diverged (the evidence beside an unreproducible block), else ``None``."""
-        record = record_path(self.results_dir / run_file(fidelity, design, rpm))
+        record = record_path(self.layout.run(fidelity, design, rpm))
         if not record.is_file():
             return None
         content = read_run_record(record)
@@ -159,7 +160,7 @@ class ResultSet:
 
         if not case.ok:
             raise ValueError(f"{case.file or case.design}: no time series ({case.status}: {case.reason})")
-        with xr.open_dataset(self.results_dir / case.file) as dataset:
+        with xr.open_dataset(self.layout.path(case.file)) as dataset:
             return (dataset["time"].values.astype(np.float64), dataset["listing_time"].values.astype(np.float64),
                     dataset["displacement"].sel(point=point).values.astype(np.float64))
 

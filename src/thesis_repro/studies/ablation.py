@@ -12,9 +12,10 @@ and run record per case, so a rerun resumes), then :func:`write_ablation_diff` g
 (:func:`thesis_repro.reproduction.band_tables.write_tables`) and compares them with the published
 tables (:func:`thesis_repro.reproduction.diff.compute_diff`) — the same code as the workflow's own diff.
 
-Layout under ``{results}/ablation/{switch}/``: ``runs.yaml`` (the rewritten runs file),
-``runs/…`` (case files with their run records) and ``tables/…``
-(as in ``results/``), ``diff.json`` (:func:`~thesis_repro.reproduction.diff.json_document.diff_json`).
+Layout under ``{results}/ablation/{switch}/`` (:meth:`thesis_repro.storage.layout.Layout.ablation`,
+itself laid out as a results directory): ``runs.yaml`` (the rewritten runs file), ``runs/…``
+(case files with their run records) and ``tables/…`` (as in ``results/``), ``diff.json``
+(:func:`~thesis_repro.reproduction.diff.json_document.diff_json`).
 The baseline with every switch on is the same restricted diff over the workflow's results
 (:func:`baseline_diff`).
 """
@@ -35,10 +36,9 @@ from thesis_repro.reproduction.diff.json_document import diff_json
 from thesis_repro.reproduction.run_plan.plan import RUNS_FILE, RunPlan
 from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
+from thesis_repro.storage.layout import Layout
 from thesis_repro.studies.settings import AblationGroup, ReportSettings
 
-#: The rewritten runs file of an ablation, in its directory.
-ABLATION_RUNS_FILE = "runs.yaml"
 #: Reason given to the specs an ablation leaves out.
 LEFT_OUT = "not simulated by this ablation (only the as-run specs of its group's runs are)"
 
@@ -98,11 +98,6 @@ def ablation_runs_document(runs_document: dict, group: AblationGroup, switch: st
     return document
 
 
-def ablation_directory(results_dir: Path | str, switch: str) -> Path:
-    """``{results}/ablation/{switch}``."""
-    return Path(results_dir) / "ablation" / switch
-
-
 def ablation_plan(config: dict, settings: ReportSettings, switch: str,
                   runs_file: Path | str = RUNS_FILE) -> tuple[dict, RunPlan, dict]:
     """The ablation of ``switch``: (restricted config, resolved plan, rewritten runs document).
@@ -119,7 +114,7 @@ def ablation_plan(config: dict, settings: ReportSettings, switch: str,
     runs_document = read_yaml(Path(runs_file))
     document = ablation_runs_document(runs_document, group, switch)
     restricted = ablation_config(config, settings, group, runs_document)
-    source = ablation_directory(config.get("results_dir", "results"), switch) / ABLATION_RUNS_FILE
+    source = Layout(config.get("results_dir", "results")).ablation(switch).runs_file
     return restricted, build_plan(restricted, source, document), document
 
 
@@ -135,12 +130,12 @@ def write_ablation_diff(config: dict, settings: ReportSettings, switch: str, res
     """Tabulate the simulated cases of ``switch``'s ablation and diff them against the published
     tables: ``runs.yaml``, ``tables/…`` and ``diff.json`` under its directory; returns the diff's path."""
     restricted, plan, document = ablation_plan(config, settings, switch)
-    root = ablation_directory(results_dir, switch)
-    write_text_atomic(yaml.safe_dump(document, sort_keys=False), root / ABLATION_RUNS_FILE)
-    write_tables(root, plan.fidelity, ablation_files_by_design(plan))
+    ablation = Layout(results_dir).ablation(switch)
+    write_text_atomic(yaml.safe_dump(document, sort_keys=False), ablation.runs_file)
+    write_tables(ablation.results_dir, plan.fidelity, ablation_files_by_design(plan))
     group = settings.ablation_switches[switch]
-    diff = compute_diff(restricted, root, plan.source, tables=list(group.tables), plan=plan)
-    return write_text_atomic(diff_json(diff), root / "diff.json")
+    diff = compute_diff(restricted, ablation.results_dir, plan.source, tables=list(group.tables), plan=plan)
+    return write_text_atomic(diff_json(diff), ablation.diff_json)
 
 
 def baseline_diff(config: dict, settings: ReportSettings, group: AblationGroup, results_dir: Path | str,
@@ -154,5 +149,5 @@ def baseline_diff(config: dict, settings: ReportSettings, group: AblationGroup, 
 
 def read_ablation(results_dir: Path | str, switch: str) -> dict | None:
     """The ``diff.json`` of ``switch``'s ablation, or None if it has not been computed."""
-    path = ablation_directory(results_dir, switch) / "diff.json"
+    path = Layout(results_dir).ablation(switch).diff_json
     return json.loads(path.read_text()) if path.is_file() else None

@@ -20,7 +20,6 @@ the dataset's ``skipped`` attribute (:func:`rigid_body_skip`) and goes on with t
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -34,7 +33,7 @@ from thesis_repro.frequency.tuning import band_energy, tune, verify
 from thesis_repro.model.absorbers.registry import absorber_type
 from thesis_repro.reproduction.band_tables import STATISTIC_FIELDS, read_rows
 from thesis_repro.spectral import THESIS_POINTS
-from thesis_repro.storage.layout import design_table_paths, run_file
+from thesis_repro.storage.layout import Layout, run_file
 
 #: The design the tuned absorbers are compared with.
 BASELINE_DESIGN = "free_end"
@@ -171,7 +170,7 @@ def agreement_dataset(config: dict, results_dir, designs) -> xr.Dataset:
     steady / RK4 − 1 along ``case`` (with ``design``, ``rpm``)."""
     rows, skipped = [], []
     for design in _designs(config, designs):
-        table_path = design_table_paths(Path(results_dir) / "tables" / LINEAR_FIDELITY, design)[0]
+        table_path = Layout(results_dir).table(LINEAR_FIDELITY, design)[0]
         table = read_rows(table_path) if table_path.is_file() else {}
         checked = []
         for rpm in config["speeds_rpm"]:

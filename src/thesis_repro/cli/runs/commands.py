@@ -13,8 +13,9 @@ from thesis_repro.cli.runs.presentation import compare_runs, compare_text, rende
 from thesis_repro.config.loader import load_config
 from thesis_repro.errors import ConfigError, TrackingError
 from thesis_repro.execution import count_integrations
+from thesis_repro.storage.layout import TRACKING_STORE, Layout
 from thesis_repro.storage.tracking.records import rebuild
-from thesis_repro.storage.tracking.store import DB_ENV, DB_FILE_NAME, STATUSES, Store
+from thesis_repro.storage.tracking.store import DB_ENV, STATUSES, Store
 
 
 def _store_of(args: argparse.Namespace) -> Store:
@@ -22,8 +23,7 @@ def _store_of(args: argparse.Namespace) -> Store:
         return Store(args.db)
     if os.environ.get(DB_ENV):
         return Store(os.environ[DB_ENV])
-    results = Path(load_config(args.config).get("results_dir", "results"))
-    return Store(results / DB_FILE_NAME)
+    return Store(Layout(load_config(args.config).get("results_dir", "results")).tracking_store)
 
 
 def command_runs(args: argparse.Namespace) -> int:
@@ -128,7 +128,7 @@ def add_commands(commands, add_config_argument) -> None:
     def add_db(parser, subcommand=False):
         # a subcommand's options must not reset what was given before it (argparse.SUPPRESS)
         parser.add_argument("--db", type=Path, default=argparse.SUPPRESS if subcommand else None, metavar="PATH",
-                            help=f"tracking store (default: ${DB_ENV}, else the config's results_dir/{DB_FILE_NAME})")
+                            help=f"tracking store (default: ${DB_ENV}, else the config's results_dir/{TRACKING_STORE})")
         if subcommand:
             parser.add_argument("--config", type=Path, default=argparse.SUPPRESS,
                                 help="workflow configuration file, for its results_dir")

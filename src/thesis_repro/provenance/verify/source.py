@@ -15,6 +15,7 @@ import numpy as np
 from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance import project
 from thesis_repro.provenance.run_crate import CONFIGURATION_FILE, README_FILE, WORKFLOW_FOLDER
+from thesis_repro.storage.layout import Layout
 from thesis_repro.storage.tracking.records import run_record_files
 
 #: The crate's own files (not outputs of the run: they carry no checksum to check).
@@ -118,7 +119,7 @@ def open_source(path: Path | str, workspace: Path) -> Source:
         raise ProvenanceError(f"{label}: no such file or directory")
     if (path / project.METADATA_FILE).is_file():
         return _crate_source(path, label)
-    if path.is_dir() and (path / "runs").is_dir():
+    if path.is_dir() and Layout(path).runs_root.is_dir():
         return _results_source(path, label)
     raise ProvenanceError(f"{label}: neither a run crate ({project.METADATA_FILE}, or its .zip) nor a results "
                           f"directory (runs/)")

@@ -117,8 +117,8 @@ def compute_diff(config: dict, results_dir: Path | str, runs_file: Path | str = 
     plan = plan or build_plan(config, runs_file)
     results_dir = Path(results_dir)
     results = ResultSet(config, results_dir, plan)
-    if not plan.skipped and not (results_dir / "tables" / plan.fidelity).is_dir():
-        raise ConfigError(f"no computed tables in {results_dir / 'tables' / plan.fidelity}: run `snakemake -j2` "
+    if not plan.skipped and not results.layout.tables_dir(plan.fidelity).is_dir():
+        raise ConfigError(f"no computed tables in {results.layout.tables_dir(plan.fidelity)}: run `snakemake -j2` "
                           f"first (or pass --results DIR)")
     selected = set(tables or STATISTICS_TABLES)
     try:

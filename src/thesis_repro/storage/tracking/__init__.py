@@ -52,19 +52,10 @@ from thesis_repro.storage.tracking.case import (
     workflow_started,
 )
 from thesis_repro.storage.tracking.rows import file_sha256
-from thesis_repro.storage.tracking.store import (
-    DB_ENV,
-    DB_FILE_NAME,
-    INVOCATION_ENV,
-    STATUSES,
-    Store,
-    data_sha256,
-    default_db_path,
-)
+from thesis_repro.storage.tracking.store import DB_ENV, INVOCATION_ENV, STATUSES, Store, data_sha256, default_db_path
 
 __all__ = [
     "DB_ENV",
-    "DB_FILE_NAME",
     "INVOCATION_ENV",
     "STATUSES",
     "CaseRun",

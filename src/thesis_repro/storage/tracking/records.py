@@ -17,10 +17,8 @@ from pathlib import Path
 
 from thesis_repro.errors import TrackingError
 from thesis_repro.storage.atomic import write_text_atomic
-from thesis_repro.storage.tracking.store import DB_FILE_NAME, Store
-
-#: Invocation records, relative to the results directory.
-INVOCATIONS_DIR = Path("tracking") / "invocations"
+from thesis_repro.storage.layout import Layout
+from thesis_repro.storage.tracking.store import Store
 
 
 def run_record_files(results_dir: Path | str) -> list[Path]:
@@ -55,7 +53,7 @@ def load_records(store: Store, results_dir: Path | str) -> int:
 
 def invocation_record(results_dir: Path | str, invocation_id: int) -> Path:
     """``{results_dir}/tracking/invocations/{id}.json``."""
-    return Path(results_dir) / INVOCATIONS_DIR / f"{invocation_id}.json"
+    return Layout(results_dir).invocation(invocation_id)
 
 
 def write_invocation_record(store: Store, results_dir: Path | str, invocation_id: int) -> Path:
@@ -69,12 +67,12 @@ def rebuild(results_dir: Path | str, path: Path | str | None = None) -> tuple[St
     invocation and run records alone; returns (store, invocations, runs) loaded. The old
     store file, if any, is replaced only once the new one is complete."""
     results_dir = Path(results_dir)
-    target = Path(path) if path is not None else results_dir / DB_FILE_NAME
+    target = Path(path) if path is not None else Layout(results_dir).tracking_store
     building = target.with_name(f".{target.name}.rebuild")
     for stale in (building, building.with_name(building.name + "-wal"), building.with_name(building.name + "-shm")):
         stale.unlink(missing_ok=True)
     store = Store(building)
-    invocations = sorted((results_dir / INVOCATIONS_DIR).glob("*.json"))
+    invocations = sorted(Layout(results_dir).invocations_dir.glob("*.json"))
     for record in invocations:
         store.insert_invocation(json.loads(record.read_text()))
     runs = load_records(store, results_dir)

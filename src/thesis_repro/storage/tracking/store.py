@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from thesis_repro.errors import ConfigError, TrackingError
+from thesis_repro.storage.layout import Layout
 from thesis_repro.storage.tracking.rows import (
     as_json,
     finished_values,
@@ -27,8 +28,6 @@ from thesis_repro.storage.tracking.rows import (
     stopped_values,
 )
 
-#: File name of the store inside the results directory.
-DB_FILE_NAME = "tracking.sqlite"
 #: Environment variable naming the store (overrides the default path).
 DB_ENV = "THESIS_REPRO_TRACKING_DB"
 #: Environment variable with the id of the workflow invocation that runs a job.
@@ -143,9 +142,10 @@ def data_sha256(dataset) -> str:
 
 
 def default_db_path(results_dir: Path | str = "results") -> Path:
-    """``{results_dir}/tracking.sqlite``, or ``$THESIS_REPRO_TRACKING_DB`` when set."""
+    """``{results_dir}/tracking.sqlite`` (:attr:`~thesis_repro.storage.layout.Layout.tracking_store`),
+    or ``$THESIS_REPRO_TRACKING_DB`` when set."""
     named = os.environ.get(DB_ENV)
-    return Path(named) if named else Path(results_dir) / DB_FILE_NAME
+    return Path(named) if named else Layout(results_dir).tracking_store
 
 
 def _pid_alive(pid) -> bool:

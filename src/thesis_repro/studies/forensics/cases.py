@@ -12,8 +12,8 @@ from thesis_repro.reproduction.published import load_published
 from thesis_repro.reproduction.run_plan.plan import RunPlan
 from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.solver.inputs import window_steps
-from thesis_repro.storage.layout import run_file
-from thesis_repro.studies.forensics.space import Candidate, SearchSpace, forensics_directory
+from thesis_repro.storage.layout import Layout, run_file
+from thesis_repro.studies.forensics.space import Candidate, SearchSpace
 
 
 def candidate_case(config: dict, fidelity: str, candidate: Candidate, rpm) -> dict:
@@ -137,8 +137,8 @@ def run_forensic_cases(config: dict, spaces: list[SearchSpace], results_dir: Pat
     """Validate the cases ``paths`` (:func:`cases_of_files`), then simulate them through
     :func:`thesis_repro.execution.run_cases` with run records."""
     cases = cases_of_files(config, spaces, paths)
-    root = forensics_directory(results_dir)
-    return run_cases(cases, [root / p for p in paths], store=store, records=True)
+    layout = Layout(results_dir)
+    return run_cases(cases, [layout.forensics(p) for p in paths], store=store, records=True)
 
 
 def baseline_files(config: dict, spaces: list[SearchSpace]) -> list[str]:

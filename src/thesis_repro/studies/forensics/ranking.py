@@ -20,9 +20,9 @@ from thesis_repro.reproduction.results import ResultSet
 from thesis_repro.reproduction.run_plan.plan import Resolution, RunPlan
 from thesis_repro.reproduction.run_plan.resolution import build_plan
 from thesis_repro.storage.atomic import write_text_atomic
-from thesis_repro.storage.layout import record_path
+from thesis_repro.storage.layout import Layout, record_path
 from thesis_repro.studies.forensics.cases import block_cells, candidate_file, forensic_cases
-from thesis_repro.studies.forensics.space import Candidate, SearchSpace, forensics_directory
+from thesis_repro.studies.forensics.space import Candidate, SearchSpace
 
 logger = logging.getLogger(__name__)
 
@@ -81,10 +81,11 @@ def _csv(fields, rows) -> str:
     return buffer.getvalue()
 
 
-def output_files(spaces: list[SearchSpace]) -> list[str]:
-    """The ranking outputs relative to ``{results}/forensics``: ``summary.json`` and, per block,
-    ``{block}.csv`` and ``{block}.best.csv``."""
-    return ["summary.json", *(f"{s.block}{suffix}" for s in spaces for suffix in (".csv", ".best.csv"))]
+def output_files(layout: Layout, spaces: list[SearchSpace]) -> list[Path]:
+    """The ranking outputs in ``layout``: the search's summary and, per block, its ranking and
+    its best candidate's cells."""
+    return [layout.forensics_summary,
+            *(path for s in spaces for path in (layout.forensics_ranking(s.block), layout.forensics_best(s.block)))]
 
 
 def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path | str,
@@ -94,7 +95,8 @@ def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path |
     record are counted as not run. Returns the path of ``summary.json``."""
     started = time.perf_counter()
     plan = build_plan(config)
-    root = forensics_directory(results_dir)
+    layout = Layout(results_dir)
+    root = layout.forensics_dir
     cases = forensic_cases(config, spaces, plan)
     hashes = {path: config_hash(case) for path, case in cases.items()}
     ran = {p for p in cases if record_path(root / p).is_file()}
@@ -132,10 +134,10 @@ def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path |
         rows.sort(key=lambda r: (r["status"] == "not_run", _sort_key(r) if r["status"] != "not_run" else ()))
         for index, row in enumerate(rows, start=1):
             row["rank"] = index
-        write_text_atomic(_csv(RANKING_FIELDS, rows), root / f"{space.block}.csv")
+        write_text_atomic(_csv(RANKING_FIELDS, rows), layout.forensics_ranking(space.block))
         best = rows[0]
         best_cells = [_best_cell(d) for d in best.get("_compared", [])]
-        write_text_atomic(_csv(BEST_FIELDS, best_cells), root / f"{space.block}.best.csv")
+        write_text_atomic(_csv(BEST_FIELDS, best_cells), layout.forensics_best(space.block))
         statuses = [r["status"] for r in rows]
         summary["blocks"][space.block] = {
             "space": space.source.split("/")[-1], "description": space.description,
@@ -150,7 +152,7 @@ def write_forensics(config: dict, spaces: list[SearchSpace], results_dir: Path |
             "reproducing": [r["candidate"] for r in rows if r["reproduces"]],
         }
     summary["elapsed_s"] = round(time.perf_counter() - started, 1)
-    path = write_text_atomic(json.dumps(summary, indent=1, default=_json_default) + "\n", root / "summary.json")
+    path = write_text_atomic(json.dumps(summary, indent=1, default=_json_default) + "\n", layout.forensics_summary)
     for block, entry in summary["blocks"].items():
         logger.info("%s: %s/%s candidates ran, %s diverged; best %s (max %s), reproduces: %s", block, entry["ran"],
                     entry["space_size"], entry["diverged"], entry["best"]["label"], entry["best"]["max_rel_error"],
@@ -174,13 +176,11 @@ def _best_cell(d) -> dict:
 def read_forensics(results_dir: Path | str) -> dict | None:
     """``summary.json`` of the search with each block's ranking rows (``ranking``) and best
     candidate's cells (``best_cells``), or ``None`` if the search has not been run."""
-    root = forensics_directory(results_dir)
-    path = root / "summary.json"
-    if not path.is_file():
+    layout = Layout(results_dir)
+    if not layout.forensics_summary.is_file():
         return None
-    summary = json.loads(path.read_text())
+    summary = json.loads(layout.forensics_summary.read_text())
     for block, entry in summary["blocks"].items():
-        for key, name in (("ranking", f"{block}.csv"), ("best_cells", f"{block}.best.csv")):
-            file = root / name
+        for key, file in (("ranking", layout.forensics_ranking(block)), ("best_cells", layout.forensics_best(block))):
             entry[key] = list(csv.DictReader(file.open())) if file.is_file() else []
     return summary

@@ -1,12 +1,12 @@
 """A declared search space of the forensic search and its candidates (:class:`SearchSpace`,
-:class:`Candidate`), and where the search keeps its results (:func:`forensics_directory`)."""
+:class:`Candidate`); the search keeps its results in
+:attr:`thesis_repro.storage.layout.Layout.forensics_dir`."""
 
 from __future__ import annotations
 
 import hashlib
 import json
 from dataclasses import dataclass
-from pathlib import Path
 
 from thesis_repro.config.loader import DEFAULTS_DIR
 
@@ -85,12 +85,3 @@ def _text(value) -> str:
 
 def _digest(value) -> str:
     return hashlib.sha256(json.dumps(value, sort_keys=True).encode()).hexdigest()[:10]
-
-
-#: The search's folder in the results directory.
-RESULTS_FOLDER = "forensics"
-
-
-def forensics_directory(results_dir: Path | str) -> Path:
-    """``{results}/forensics``: the search's case files, rankings and summary."""
-    return Path(results_dir) / RESULTS_FOLDER
