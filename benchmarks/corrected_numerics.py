@@ -53,7 +53,7 @@ def main() -> None:
     parser.add_argument("--dt", nargs="+", type=float, default=[1e-6, 2e-6], help="s")
     args = parser.parse_args()
     config = load_config()
-    solver = config["fidelity_table"][FIDELITY]["solver"]
+    solver = config.fidelity(FIDELITY)["solver"]
     interval = solver["dt"] * solver["sample_every"]
     window_s = solver["n_samples"] * interval
 
