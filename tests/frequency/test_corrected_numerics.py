@@ -40,9 +40,9 @@ def test_bad_eigenvalues_are_refused(bad):
 
 
 def test_the_corrected_step_is_stable_with_margin_for_every_design(project_config, make_case):
-    dt = project_config["fidelity_table"]["corrected"]["solver"]["dt"]
+    dt = project_config.fidelity("corrected")["solver"]["dt"]
     limits = {design: modes(linear_model(make_case(design, 3000, "corrected"))).rk4_step_limit()
-              for design in project_config["design_table"]}
+              for design in project_config.design_table}
     assert len(limits) == 17
     too_large = {design: limit for design, limit in limits.items() if dt > STABILITY_MARGIN * limit}
     assert not too_large, f"dt = {dt} s exceeds {STABILITY_MARGIN} x the RK4 stability limit [s] of {too_large}"

@@ -59,8 +59,8 @@ def test_every_published_block_has_a_run(plan):
 def test_free_end_as_run_is_the_late_window(plan):
     at_1500 = plan.resolve("free_end", "as_run", 1500)
     assert at_1500.path == run_file("thesis", "free_end", 1500, "as_run")
-    assert plan.variants[at_1500.path]["solver"]["t_skip"] == 0.9
-    assert plan.variants[plan.resolve("free_end", "as_run", 5500).path]["solver"]["t_skip"] == 0.8
+    assert plan.variants[at_1500.path].solver["t_skip"] == 0.9
+    assert plan.variants[plan.resolve("free_end", "as_run", 5500).path].solver["t_skip"] == 0.8
     at_6000 = plan.resolve("free_end", "as_run", 6000)
     assert at_6000.status == "unreproducible" and "does not fit" in at_6000.reason
     assert plan.resolve("free_end", "as_printed", 1500).path == run_file("thesis", "free_end", 1500)
@@ -218,7 +218,7 @@ def test_describe_lists_the_configuration_by_speed(plan):
 
 def test_a_corrected_only_workflow_skips_every_thesis_run(project_config):
     """fidelities: [corrected] is not refused: every published (thesis) run is not_run, with the reason."""
-    config = {**project_config, "fidelities": ["corrected"]}
+    config = project_config.replace(fidelities=["corrected"])
     plan = build_plan(config)
     assert plan.variants == {}
     resolution = plan.resolve("free_end", "as_run", 3000)
@@ -229,7 +229,7 @@ def test_a_corrected_only_workflow_skips_every_thesis_run(project_config):
 
 
 def test_runs_of_designs_the_workflow_does_not_run_are_skipped_with_one_line(project_config):
-    config = {**project_config, "designs": ["free_end", "flywheel_1"]}
+    config = project_config.replace(designs=["free_end", "flywheel_1"])
     plan = build_plan(config)
     assert plan.resolve("ideal_10", "as_run", 3000).status == "not_selected"
     assert plan.resolve("free_end", "as_run", 3000).status == "planned"

@@ -10,7 +10,6 @@ import pytest
 from thesis_repro.errors import ConfigError
 from thesis_repro.scheduling import batch_named, batch_runtime_minutes, case_batches, workflow_cases
 from thesis_repro.solver import batch
-from thesis_repro.solver.inputs import trajectory_key
 from thesis_repro.solver.kernel import spec_hash
 from thesis_repro.studies.settings import load_report_settings
 
@@ -31,7 +30,7 @@ def jobs(cases):
 def test_every_case_of_the_workflow_is_listed_once(cases, project_config):
     files = list(cases.cases)
     plain = [f for f in files if f.startswith("runs/") and f.count("/") == 3]
-    assert len(plain) == len(project_config["designs"]) * len(project_config["speeds_rpm"]) * 2
+    assert len(plain) == len(project_config.designs) * len(project_config.speeds_rpm) * 2
     assert set(cases.run_plan.variants) <= set(files)
     ablation = [f for f in files if f.startswith("ablation/")]
     assert ablation and sorted(ablation) == sorted(f for s in cases.ablation_plans for f in cases.ablation_files(s))
@@ -41,7 +40,7 @@ def _trajectories(cases) -> dict[str, list[str]]:
     """Case files by trajectory (cases differing only in their output window)."""
     by_key: dict[str, list[str]] = {}
     for file, case in cases.cases.items():
-        by_key.setdefault(trajectory_key(case), []).append(file)
+        by_key.setdefault(case.trajectory_key, []).append(file)
     return by_key
 
 
@@ -55,7 +54,7 @@ def test_a_job_runs_full_lane_batches_of_one_family_across_speeds_and_designs(ca
     # packed across speeds and designs: the full reproduction has at most 6 kernel families
     specs = {spec_hash(b.spec): b.spec for job in jobs for b in job.plan.batches}
     assert len(specs) <= 6
-    speeds = [{float(cases.cases[f]["rpm"]) for f in b.files} for job in jobs for b in job.plan.batches]
+    speeds = [{float(cases.cases[f].rpm) for f in b.files} for job in jobs for b in job.plan.batches]
     assert max(map(len, speeds)) > 1
     # no lane alone or in a near-empty batch: at least half the kernel's lanes, unless the
     # batch holds every lane of its time base (the ablation's six-lane variants)
@@ -96,8 +95,8 @@ def test_the_job_count_follows_the_cores_and_the_batch_size(cases, jobs):
 def test_a_changed_case_changes_only_its_familys_fingerprint(cases, jobs):
     before = {b.name: b.fingerprint for b in jobs}
     changed = copy.deepcopy(cases.cases)
-    file = next(f for f, c in changed.items() if c["fidelity"] == "corrected" and c["rpm"] == 3000)
-    changed[file]["solver"]["t_skip"] += 0.1
+    file = next(f for f, c in changed.items() if c.fidelity == "corrected" and c.rpm == 3000)
+    changed[file].solver["t_skip"] += 0.1
     after = {b.name: b.fingerprint for b in case_batches(changed, max_cases=64, cores=2)}
     assert {name for name in before if before[name] != after[name]} == {
         job.name for job in jobs if job.name.startswith("simulate_corrected_")}

@@ -34,12 +34,12 @@ def config():
 def short(config, design, rpm, fidelity, samples=12, **solver):
     """A short case: thesis windows start at T > 0.0005 s, corrected ones end after 1 revolution."""
     case = copy.deepcopy(case_config(config, design, rpm, fidelity))
-    if case["solver"]["window"] == "after_skip":
-        case["solver"]["t_skip"] = 0.0005
+    if case.solver["window"] == "after_skip":
+        case.solver["t_skip"] = 0.0005
     else:
-        case["solver"]["revolutions"] = 1
-    case["solver"]["n_samples"] = samples
-    case["solver"].update(solver)
+        case.solver["revolutions"] = 1
+    case.solver["n_samples"] = samples
+    case.solver.update(solver)
     return case
 
 
@@ -59,8 +59,8 @@ def bits(array):
 
 def assert_same(batched, case):
     status, steps, reference = single(case)
-    assert batched.status == status, (case["design"], case["rpm"], batched.status, status)
-    assert batched.n_steps == steps, (case["design"], case["rpm"], batched.n_steps, steps)
+    assert batched.status == status, (case.design, case.rpm, batched.status, status)
+    assert batched.n_steps == steps, (case.design, case.rpm, batched.n_steps, steps)
     if reference is not None:
         assert batched.positions.dtype == reference.positions.dtype
         assert batched.positions.shape == reference.positions.shape
@@ -81,10 +81,10 @@ def test_mixed_batch_of_every_design_type_and_speed(config, fidelity):
     speeds = [4000, 1500, 2500, 6000, 3000, 5000, 4500]
     cases = [short(config, d, rpm, fidelity) for d, rpm in zip(designs, speeds, strict=False)]
     incomplete = short(config, "flywheel_1", 2000, fidelity, samples=50)
-    incomplete["solver"]["revolutions"] = 0.05 if fidelity == "thesis" else 0.3   # ends before 50 samples
+    incomplete.solver["revolutions"] = 0.05 if fidelity == "thesis" else 0.3   # ends before 50 samples
     if fidelity == "corrected":
-        incomplete["solver"]["window"] = "after_skip"
-        incomplete["solver"]["t_skip"] = 0.0
+        incomplete.solver["window"] = "after_skip"
+        incomplete.solver["t_skip"] = 0.0
     cases.append(incomplete)
     batches, _ = batch.plan(cases, lanes=8)
     assert len(batches) == 1 and not batches[0].spec.shared_force
@@ -120,7 +120,7 @@ def test_a_diverging_lane_does_not_stop_the_others(config):
     """A lane beyond its amplitude limit is reported diverged at its step; the others run on."""
     cases = [short(config, d, rpm, "thesis", samples=15) for d, rpm in
              (("free_end", 4000), ("ideal_10", 3000), ("roller_1", 5000))]
-    cases[1]["solver"]["amplitude_limit"] = 1e-5    # trips after a few hundred steps
+    cases[1].solver["amplitude_limit"] = 1e-5    # trips after a few hundred steps
     results = simulate_many(cases, lanes=8)
     assert results[1].status == "diverged" and 0 < results[1].n_steps < results[0].n_steps
     assert results[0].status == results[2].status == "ok"
@@ -160,10 +160,10 @@ def test_one_trajectory_many_windows(config):
     cases = []
     for t_skip in (0.0005, 0.001, 0.0015):
         case = copy.deepcopy(base)
-        case["solver"]["t_skip"] = t_skip
+        case.solver["t_skip"] = t_skip
         cases.append(case)
     other = copy.deepcopy(base)
-    other["solver"].update(window="before_end", revolutions=0.3)   # another window kind, same trajectory
+    other.solver.update(window="before_end", revolutions=0.3)   # another window kind, same trajectory
     cases.append(other)
     batches, _ = batch.plan(cases, lanes=1)
     assert len(batches) == 1 and len(batches[0].lanes) == 1 and len(batches[0].lanes[0].members) == 4
@@ -175,8 +175,8 @@ def test_corrected_windows_of_one_trajectory(config):
     """Corrected: before_end windows of 1 and 2 revolutions and an after_skip window, one lane."""
     base = short(config, "roller_1", 3000, "corrected", samples=8)
     cases = [copy.deepcopy(base) for _ in range(3)]
-    cases[1]["solver"]["revolutions"] = 2
-    cases[2]["solver"].update(window="after_skip", t_skip=0.01)
+    cases[1].solver["revolutions"] = 2
+    cases[2].solver.update(window="after_skip", t_skip=0.01)
     batches, _ = batch.plan(cases, lanes=1)
     assert len(batches[0].lanes) == 1
     for case, result in zip(cases, simulate_many(cases, lanes=1), strict=False):
@@ -210,7 +210,7 @@ def test_full_length_three_windows(config):
     cases = []
     for t_skip in (0.7, 0.8, 0.9):
         case = copy.deepcopy(case_config(config, "ideal_10", 4000, "thesis"))
-        case["solver"]["t_skip"] = t_skip
+        case.solver["t_skip"] = t_skip
         cases.append(case)
     results = simulate_many(cases, lanes=1)
     for case, result in zip(cases, results, strict=False):

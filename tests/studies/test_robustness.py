@@ -18,6 +18,7 @@ from thesis_repro.errors import ConfigError, StudyRefusedError
 from thesis_repro.jobs.robustness import robustness_outcomes_job
 from thesis_repro.report.robustness_page import build_robustness_page
 from thesis_repro.spectral import THESIS_POINTS
+from thesis_repro.storage.layout import Layout
 from thesis_repro.studies.beyond_thesis import AGREEMENT
 from thesis_repro.studies.conclusions import chapter_five
 from thesis_repro.studies.robustness import evaluation, outcomes, rk4_check, sampling
@@ -103,7 +104,7 @@ def study_config():
 def test_shipped_study_is_valid(study_config):
     study = robustness_study(study_config)
     assert study.n_samples == study.base_samples * (len(study.parameters) + 2)
-    assert study.fidelity == "corrected" and study.designs == tuple(study_config["designs"])
+    assert study.fidelity == "corrected" and study.designs == tuple(study_config.designs)
     assert all(p.reason for p in study.parameters)
 
 
@@ -125,11 +126,11 @@ def test_overrides_are_the_case_overrides(study_config):
     vector = np.full(len(study.parameters), 2.0)
     machine = evaluation.perturbed_config(evaluation.perturbed_model(study_config, study, vector), study, vector,
                                           "roller_9")
-    assert machine["model"]["bearings"]["stiffness"] == 2 * study_config["model"]["bearings"]["stiffness"]
-    assert machine["model"]["crank_web_masses"]["code"][1]["mass"] == \
-        2 * study_config["model"]["crank_web_masses"]["code"][1]["mass"]
-    assert machine["design_table"]["roller_9"]["viscous"] == 2 * study_config["design_table"]["roller_9"]["viscous"]
-    assert machine["design_table"]["elastomer_1"] == study_config["design_table"]["elastomer_1"]
+    assert machine.model["bearings"]["stiffness"] == 2 * study_config.model["bearings"]["stiffness"]
+    assert machine.model["crank_web_masses"]["code"][1]["mass"] == \
+        2 * study_config.model["crank_web_masses"]["code"][1]["mass"]
+    assert machine.design("roller_9")["viscous"] == 2 * study_config.design("roller_9")["viscous"]
+    assert machine.design("elastomer_1") == study_config.design("elastomer_1")
 
 
 # -- the refusal, the outcomes and the page, on synthetic evaluation files ------------------------
@@ -205,10 +206,11 @@ def test_outcomes_find_the_flip_and_the_page_renders(tmp_path, study_config):
     totals = first["indices"]["holds"]["parameters"]
     assert totals[study.parameters[0].name]["ST"] > 0.8
     assert all(totals[p.name]["ST"] < 0.05 for p in study.parameters[1:])
-    outcomes.write_outcomes(found, tmp_path / "study" / "robustness.csv", tmp_path / "study" / "robustness.json")
-    assert len((tmp_path / "study" / "robustness.csv").read_text().splitlines()) == len(chapter_five()) + 1
-    json.loads((tmp_path / "study" / "robustness.json").read_text())
-    page = build_robustness_page(study_config, tmp_path / "study" / "robustness.json", tmp_path / "robustness.html")
+    layout = Layout(tmp_path)
+    outcomes.write_outcomes(found, layout.robustness_table, layout.robustness_outcomes)
+    assert len(layout.robustness_table.read_text().splitlines()) == len(chapter_five()) + 1
+    json.loads(layout.robustness_outcomes.read_text())
+    page = build_robustness_page(study_config, tmp_path, layout.robustness_outcomes, tmp_path / "robustness.html")
     html = page.read_text()
     assert "robustness-conclusions" in html and "robustness-bands-roller_9" in html
     assert html.count("<svg") == len(chapter_five()) + len(study.designs) - 1
@@ -266,8 +268,8 @@ def test_a_dotted_override_indexes_a_list(study_config):
 
     case = case_config(study_config, "free_end", 3000.0, "corrected")
     changed = apply_overrides(case, ["model.crank_web_masses.code.1.mass=0.005"])
-    assert changed["model"]["crank_web_masses"]["code"][1]["mass"] == 0.005
-    assert changed["model"]["crank_web_masses"]["code"][0] == case["model"]["crank_web_masses"]["code"][0]
+    assert changed.model["crank_web_masses"]["code"][1]["mass"] == 0.005
+    assert changed.model["crank_web_masses"]["code"][0] == case.model["crank_web_masses"]["code"][0]
     for bad, fragment in (("model.crank_web_masses.code.3.mass=1", "code.3 does not exist"),
                           ("model.crank_web_masses.code.x.mass=1", "code.x does not exist"),
                           ("model.crank_web_masses.code.3=1", "allowed here: indices 0 to 2")):

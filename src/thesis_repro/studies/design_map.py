@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.config.design_grid import DesignGrid, design_grid
 from thesis_repro.errors import ConfigError
 from thesis_repro.reproduction.comparison import STATISTICS, change_text, compare_runs, csv_number
@@ -144,10 +145,10 @@ def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
     config = results.config
     designs = list(grid.designs)
     maps, reasons = [], {}
-    for fidelity in config["fidelities"]:
+    for fidelity in config.fidelities:
         for speed_range in grid.speed_ranges:
             comparison = compare_runs(results, designs, grid.baseline, fidelity, THESIS_POINTS, speed_range)
-            n_range = sum(1 for rpm in config["speeds_rpm"] if speed_range[0] <= rpm <= speed_range[1])
+            n_range = sum(1 for rpm in config.speeds_rpm if speed_range[0] <= rpm <= speed_range[1])
             for point in THESIS_POINTS:
                 for statistic in STATISTICS:
                     cells = []
@@ -160,10 +161,10 @@ def grid_study(results: ResultSet, grid: DesignGrid) -> GridStudy:
                         cells.append(MapCell(design, grid.designs[design], summary.mean_value, summary.mean_baseline,
                                              summary.n_speeds, n_range, status))
                     maps.append(RangeMap(fidelity, point, statistic, speed_range, tuple(cells)))
-    return GridStudy(grid, tuple(config["fidelities"]), tuple(maps), reasons)
+    return GridStudy(grid, tuple(config.fidelities), tuple(maps), reasons)
 
 
-def required_grid(config: dict) -> DesignGrid:
+def required_grid(config: Config) -> DesignGrid:
     """The configuration's design grid; ConfigError naming ``design_grid`` when it has none."""
     grid = design_grid(config)
     if grid is None:
@@ -171,7 +172,7 @@ def required_grid(config: dict) -> DesignGrid:
     return grid
 
 
-def write_grid_study(config: dict, results_dir: Path | str, table_output: Path | str,
+def write_grid_study(config: Config, results_dir: Path | str, table_output: Path | str,
                      best_output: Path | str) -> GridStudy:
     """The study of ``config``'s design grid (:func:`grid_study`) from the results in
     ``results_dir``, its table written to ``table_output`` (CSV) and its best designs to

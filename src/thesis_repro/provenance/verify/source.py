@@ -12,9 +12,11 @@ from urllib.parse import unquote, urlparse
 
 import numpy as np
 
+from thesis_repro.config.case import Case as CaseConfig
 from thesis_repro.errors import ProvenanceError
 from thesis_repro.provenance import project
 from thesis_repro.provenance.run_crate import CONFIGURATION_FILE, README_FILE, WORKFLOW_FOLDER
+from thesis_repro.storage.layout import Layout
 from thesis_repro.storage.tracking.records import run_record_files
 
 #: The crate's own files (not outputs of the run: they carry no checksum to check).
@@ -33,8 +35,9 @@ class Case(NamedTuple):
         return self.record.get("tracking", {}).get("row", {})
 
     @property
-    def case(self) -> dict:
-        return json.loads(self.row["config_json"])
+    def case(self) -> CaseConfig:
+        """The case configuration the run record's tracking row holds."""
+        return CaseConfig.from_dict(json.loads(self.row["config_json"]))
 
 
 class Source(NamedTuple):
@@ -118,7 +121,7 @@ def open_source(path: Path | str, workspace: Path) -> Source:
         raise ProvenanceError(f"{label}: no such file or directory")
     if (path / project.METADATA_FILE).is_file():
         return _crate_source(path, label)
-    if path.is_dir() and (path / "runs").is_dir():
+    if path.is_dir() and Layout(path).runs_root.is_dir():
         return _results_source(path, label)
     raise ProvenanceError(f"{label}: neither a run crate ({project.METADATA_FILE}, or its .zip) nor a results "
                           f"directory (runs/)")

@@ -10,6 +10,7 @@ from collections import defaultdict
 from dataclasses import dataclass
 from pathlib import Path
 
+from thesis_repro.config.configuration import Config
 from thesis_repro.errors import ConfigError, PublishedTableError
 from thesis_repro.reproduction.diff.cells import (
     COMPUTED,
@@ -97,7 +98,7 @@ class Diff:
         return rows
 
 
-def compute_diff(config: dict, results_dir: Path | str, runs_file: Path | str = RUNS_FILE,
+def compute_diff(config: Config, results_dir: Path | str, runs_file: Path | str = RUNS_FILE,
                  tolerance: float = DEFAULT_TOLERANCE, tables: list[int] | None = None,
                  plan: RunPlan | None = None) -> Diff:
     """Compare the computed tables in ``results_dir`` with the published tables.
@@ -117,8 +118,8 @@ def compute_diff(config: dict, results_dir: Path | str, runs_file: Path | str = 
     plan = plan or build_plan(config, runs_file)
     results_dir = Path(results_dir)
     results = ResultSet(config, results_dir, plan)
-    if not plan.skipped and not (results_dir / "tables" / plan.fidelity).is_dir():
-        raise ConfigError(f"no computed tables in {results_dir / 'tables' / plan.fidelity}: run `snakemake -j2` "
+    if not plan.skipped and not results.layout.tables_dir(plan.fidelity).is_dir():
+        raise ConfigError(f"no computed tables in {results.layout.tables_dir(plan.fidelity)}: run `snakemake -j2` "
                           f"first (or pass --results DIR)")
     selected = set(tables or STATISTICS_TABLES)
     try:
