@@ -6,14 +6,14 @@
 # ---------------------------------------------------------------- the RK4 kernel (corrected path)
 - id: kernel-stage4-force-time
   file: solver/kernel.py
-  find: '    w("            scalar[0] = t_start_exact + (step + 1.0) * dt_exact")'
-  replace: '    w("            scalar[0] = t_start_exact + (step + 0.5) * dt_exact")'
+  find: '"            scalar[0] = t_start_exact + (step + 1.0) * dt_exact",'
+  replace: '"            scalar[0] = t_start_exact + (step + 0.5) * dt_exact",'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the stage-4 forces evaluated at t + h/2 instead of t + h (exact clock)
 - id: kernel-stage2-force-time
   file: solver/kernel.py
-  find: '    w("            scalar[0] = t_start_exact + (step + 0.5) * dt_exact")'
-  replace: '    w("            scalar[0] = t_start_exact + (step + 0.0) * dt_exact")'
+  find: '"            scalar[0] = t_start_exact + (step + 0.5) * dt_exact",'
+  replace: '"            scalar[0] = t_start_exact + (step + 0.0) * dt_exact",'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the stage-2 forces evaluated at t instead of t + h/2
 - id: kernel-no-ground-damper
@@ -30,62 +30,62 @@
   why: the rotational damper bdamp acting on the rotation (a spring), not the rotational velocity
 - id: kernel-piston-force-sign
   file: solver/kernel.py
-  find: 'force = f" - f{pistons[p]}s{stage}" if p in pistons else ""'
-  replace: 'force = f" + f{pistons[p]}s{stage}" if p in pistons else ""'
+  find: 'force = f" - f{src.pistons[p]}s{stage}" if p in src.pistons else ""'
+  replace: 'force = f" + f{src.pistons[p]}s{stage}" if p in src.pistons else ""'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the connecting-rod force pushing along +y instead of -y
 - id: kernel-phase-sign
   file: solver/kernel.py
-  find: '    w("                gforce[0, g, k] = connecting_rod_force(angle_a + phases[k], fp)")'
-  replace: '    w("                gforce[0, g, k] = connecting_rod_force(angle_a - phases[k], fp)")'
+  find: '"                gforce[0, g, k] = connecting_rod_force(angle_a + phases[k], fp)",'
+  replace: '"                gforce[0, g, k] = connecting_rod_force(angle_a - phases[k], fp)",'
   tests: [tests/model/test_firing_phases.py::test_each_piston_point_sees_its_phase]
   why: every piston lagging by its phase instead of leading (the firing order reversed)
 - id: kernel-crank-speed-halved
   file: solver/kernel.py
-  find: '    w("            angle_b = t3 * group_speed[g] * two * fp.pi / sixty")'
-  replace: '    w("            angle_b = t3 * group_speed[g] * fp.pi / sixty")'
+  find: '"            angle_b = t3 * group_speed[g] * two * fp.pi / sixty",'
+  replace: '"            angle_b = t3 * group_speed[g] * fp.pi / sixty",'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the crank angle computed with pi instead of 2 pi per revolution
 - id: kernel-internal-damper-sum
   file: solver/kernel.py
-  find: 'emit(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} - u{j + 1})")'
-  replace: 'emit(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} + u{j + 1})")'
+  find: 'lines.append(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} - u{j + 1})")'
+  replace: 'lines.append(f"df{j + 1} = {chain(INTERNAL_DAMPING, j)} * (u{j} + u{j + 1})")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[flywheel_2]"]
   why: the inter-point damper CD driven by the sum of the velocities, not their difference
 - id: kernel-viscous-reaction-sign
   file: solver/kernel.py
-  find: 'wb = cur(b); emit(f"{nxt(b)} = {wb} + torque{e}")'
-  replace: 'wb = cur(b); emit(f"{nxt(b)} = {wb} - torque{e}")'
+  find: 'add(b, f" + torque{e}")'
+  replace: 'add(b, f" - torque{e}")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[roller_1]"]
   why: the roller's film torque without its reaction (not action-reaction)
 - id: kernel-centrifugal-linearised
   file: solver/kernel.py
-  find: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * math.sin(q{a}) * {k1}")'
-  replace: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * q{a} * {k1} * 2")'
+  find: 'add(a, f" - {k0} * math.sin(q{a}) * {k1}")'
+  replace: 'add(a, f" - {k0} * q{a} * {k1} * 2")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[roller_1]"]
   why: the pendulum torque K sin(theta) Omega^2 replaced by its linearisation
 - id: kernel-voigt-no-loss
   file: solver/kernel.py
-  find: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * ({k1} * strain{e} + {k3} * (u{a} - u{b}))")'
-  replace: 'wa = cur(a); emit(f"{nxt(a)} = {wa} - {k0} * ({k1} * strain{e})")'
+  find: 'add(a, f" - {k0} * ({k1} * strain{e} + {k3} * (u{a} - u{b}))")'
+  replace: 'add(a, f" - {k0} * ({k1} * strain{e})")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[elastomer_2]"]
   why: the elastomer's loss term missing on the disk
 - id: kernel-rk4-weights
   file: solver/kernel.py
-  find: 'w(f"            z{d} = {zq} + {divide_by_constant(f''dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))'', 6)}")'
-  replace: 'w(f"            z{d} = {zq} + {divide_by_constant(f''dt * ({r[0]} + {r[3]} + ({r[2]} + {r[1]}))'', 6)}")'
+  find: 'src.divide_by_constant(f''dt * ({r[0]} + {r[3]} + two * ({r[2]} + {r[1]}))'', 6)'
+  replace: 'src.divide_by_constant(f''dt * ({r[0]} + {r[3]} + ({r[2]} + {r[1]}))'', 6)'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: the RK4 weights of the rate update wrong (k3 for k4)
 - id: kernel-stage3-state
   file: solver/kernel.py
-  find: '    w("            factor = half_step if stage < 3 else dt")'
-  replace: '    w("            factor = half_step if stage < 2 else dt")'
+  find: '"            factor = half_step if stage < 3 else dt",'
+  replace: '"            factor = half_step if stage < 2 else dt",'
   tests: [tests/solver/test_small_systems_by_hand.py::test_kernel_reproduces_the_forced_damped_oscillator]
   why: stage 3 evaluated at Z + k2 h instead of Z + k2 h/2
 - id: kernel-moment-right-sign
   file: solver/kernel.py
-  find: 'emit(f"{''xr'' if spec.integer_moments else ''mr''}{j} = ml{j + 1} - {chain(LENGTH, j)} * vl{j + 1}")'
-  replace: 'emit(f"{''xr'' if spec.integer_moments else ''mr''}{j} = ml{j + 1} + {chain(LENGTH, j)} * vl{j + 1}")'
+  find: 'lines.append(f"{''xr'' if truncate else ''mr''}{j} = ml{j + 1} - {chain(LENGTH, j)} * vl{j + 1}")'
+  replace: 'lines.append(f"{''xr'' if truncate else ''mr''}{j} = ml{j + 1} + {chain(LENGTH, j)} * vl{j + 1}")'
   tests: ["tests/solver/test_small_systems_by_hand.py::test_kernel_runs_each_absorber_as_the_hand_built_equations[flywheel_2]"]
   why: eq. (6) M^R = M^L - L V^L with the wrong sign (a wrong beam element)
 
