@@ -37,6 +37,7 @@ import xarray as xr
 from thesis_repro.config.case import Case
 from thesis_repro.errors import DivergenceError
 from thesis_repro.solver.result import SimulationResult
+from thesis_repro.storage.atomic import interrupts_deferred
 from thesis_repro.storage.provenance import code_version, host, package_versions
 
 FORMAT_VERSION = "2"  # 2: dimension sample (was time), CF-1.8 compliant
@@ -174,8 +175,9 @@ def write_atomic(dataset: xr.Dataset, path: Path | str) -> Path:
     # CF 2.5.1: no _FillValue on coordinate variables (xarray adds NaN to float ones)
     encoding = {name: {"_FillValue": None} for name in dataset.coords if dataset[name].dtype.kind == "f"}
     try:
-        dataset.to_netcdf(temporary, engine="netcdf4", encoding=encoding)
-        os.replace(temporary, path)
+        with interrupts_deferred():  # a Ctrl-C inside to_netcdf would deadlock xarray's file lock
+            dataset.to_netcdf(temporary, engine="netcdf4", encoding=encoding)
+            os.replace(temporary, path)
     finally:
         if temporary.exists():
             temporary.unlink()
