@@ -17,6 +17,16 @@ from thesis_repro.storage.atomic import interrupts_deferred
 from thesis_repro.storage.netcdf import write_atomic
 
 
+@pytest.fixture(autouse=True)
+def python_sigint_handler():
+    """Python's own SIGINT handler (KeyboardInterrupt) for each test, whatever the suite was started
+    with: a suite started in the background by a shell without job control (.ci/run under
+    nohup, some CI runners) inherits SIGINT ignored."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def interrupt_self():
     os.kill(os.getpid(), signal.SIGINT)
 
@@ -61,6 +71,13 @@ def test_a_write_interrupted_inside_to_netcdf_completes_then_raises(tmp_path, mo
     with xr.open_dataset(target) as written:  # complete, under its own name
         np.testing.assert_array_equal(written["y"].values, dataset["y"].values)
     assert [p.name for p in tmp_path.iterdir()] == ["case.nc"]  # no temporary left
+
+
+def test_an_ignored_interrupt_stays_ignored():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    with interrupts_deferred():
+        interrupt_self()
+    assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
 
 
 def test_off_the_main_thread_the_block_just_runs():
